@@ -18,15 +18,14 @@ void System::gear_step(double dt) {
   const long n = static_cast<long>(g.size());
   const int nthr = n_threads_;
   if (!gear_started_) {
-    compute_forces(0.0);  // initial accelerations; dt = 0 leaves the springs untouched
+    // Initial accelerations; dt = 0 leaves the springs untouched. The higher derivatives keep
+    // what the grains hold: zero from add_grain() (exact for free flight and for rest), or the
+    // values a caller set. A wrong start (e.g. zero jerk in a moving contact) costs one O(dt^2)
+    // velocity error while the corrector pulls the history in (docs/dem.md Sec. 3).
+    compute_forces(0.0);
     for (long i = 0; i < n; ++i) {
       g.a[i] = g.f[i] * g.inv_m[i];
       g.wd[i] = g.t[i] * g.inv_I[i];
-      g.x3[i].setZero();
-      g.x4[i].setZero();
-      g.x5[i].setZero();
-      g.w2[i].setZero();
-      g.w3[i].setZero();
     }
     gear_started_ = true;
   }

@@ -94,8 +94,12 @@ TEST_P(ElasticEnergy, ConservedWithObservedOrder) {
   EXPECT_GT(p, 2.2);
   if (GetParam() == "gear") {
     // VERIFICATION.md: rel. energy error < 1e-6 at t_c/dt = 50 (Gear). Not met: the onset error
-    // above gives ~8e-5 in the worst phase (2.4e-6 even with the onset on a step). Documented in
-    // docs/dem.md; kept out of the default run instead of loosening the tolerance.
+    // above gives ~8e-5 in the worst phase (2.4e-6 even with the onset on a step), the same as
+    // Verlet's. The Gear coefficients and predictor are right: on a smooth sustained contact
+    // (SmoothSustainedContactShowsNominalOrder) the same code is 5th order with 1.5e-5 at 50
+    // steps per period. At first touch the free-flight history (x''' = ... = 0) is exact but the
+    // true jerk ~ delta^{1/2} delta' jumps, so the corrector starts from a wrong history, like a
+    // cold start. Documented in docs/dem.md; skipped instead of loosening the tolerance.
     if (!(err[0] < 1e-6))
       GTEST_SKIP() << "known failure: Gear energy error " << err[0]
                    << " at t_c/dt = 50 exceeds the 1e-6 of VERIFICATION.md (onset non-smoothness)";
@@ -159,3 +163,69 @@ TEST_P(Restitution, DerivedDampingGivesTargetRestitution) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Integrators, Restitution, ::testing::Values("gear", "verlet"));
+
+// The integrators' own order, without the contact onset: a sphere resting on a plane under
+// gravity, started at the equilibrium overlap with a speed that gives an oscillation amplitude
+// of half that overlap, so the Hertz force stays smooth (delta >= delta_eq / 2 > 0). Energy
+// E = m v^2 / 2 + m g z + (2/5) K delta^{5/2}, K = (4/3) E* sqrt(r) (wall pair: R* = r).
+// Reference: a 6-value Gear predictor-corrector with the 3/16 ... 1/60 coefficients is a 5th-order
+// method for x'' = f(x) (Gear 1971; Allen & Tildesley 1987 App. E), velocity Verlet 2nd order.
+// A coefficient or predictor error would drop Gear to order <= 2 here. The observed orders
+// must be at least 4.5 (Gear) and 1.8 (Verlet) between 50 and 400 steps per period.
+TEST_P(ElasticEnergy, SmoothSustainedContactShowsNominalOrder) {
+  bd::dem::Material mat;
+  mat.E_Pa = 1e8;
+  mat.nu = 0.3;
+  mat.density_kg_m3 = 2500;
+  mat.damping_A_s = 0.0;
+  mat.friction_mu = 0.0;
+  const double r = 0.1, g = 9.81;
+  const double m = mat.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double K = 4.0 / 3.0 * bd::dem::reduced_modulus(mat, mat) * std::sqrt(r);
+  const double d_eq = std::pow(m * g / K, 2.0 / 3.0);
+  const double omega = std::sqrt(1.5 * K * std::sqrt(d_eq) / m);
+  const double period = 2.0 * std::numbers::pi / omega;
+  // amplitude a = d_eq / 2 in the linearised oscillation: v0 = omega a
+  const double v0 = omega * 0.5 * d_eq;
+  auto energy = [&](const bd::dem::System& s) {
+    const auto& gr = s.grains();
+    const double delta = std::max(0.0, r - gr.x[0].z());
+    return 0.5 * m * gr.v[0].squaredNorm() + m * g * gr.x[0].z() + 0.4 * K * std::pow(delta, 2.5);
+  };
+  const int nper[] = {50, 100, 200, 400};
+  double err[4];
+  for (int k = 0; k < 4; ++k) {
+    bd::dem::Config c;
+    c.gravity_m_s2 = Vec3(0, 0, -g);
+    c.integrator = GetParam();
+    c.dt_s = period / nper[k];
+    c.threads = 1;
+    bd::dem::System s(c, {mat});
+    s.add_grain(Vec3(0, 0, r - d_eq), r, 0, Vec3(0, 0, v0));
+    s.add_wall(bd::dem::make_plane(Vec3::Zero(), Vec3::UnitZ()));
+    bd::log::set_level(bd::log::Level::warn);
+    s.initialise();
+    if (GetParam() == "gear") {
+      // Exact start of the Gear history (the solver starts higher derivatives at zero, which is
+      // exact in free flight but here costs an O(dt^2) velocity error, docs/dem.md Sec. 3).
+      // z'' = -g + q delta^{3/2}, q = K/m, delta = r - z; at the start z'' = 0 (equilibrium),
+      // delta' = -v0, delta'' = 0, delta''' = -z'''.
+      const double q = K / m, dd = -v0, sd = std::sqrt(d_eq);
+      const double z3 = 1.5 * q * sd * dd;
+      const double z4 = 0.75 * q * dd * dd / sd;
+      const double z5 = q * (-0.375 * dd * dd * dd / (d_eq * sd) - 1.5 * sd * z3);
+      auto& gr = s.grains();
+      gr.x3[0] = Vec3(0, 0, z3);
+      gr.x4[0] = Vec3(0, 0, z4);
+      gr.x5[0] = Vec3(0, 0, z5);
+    }
+    const double e0 = energy(s);
+    s.substeps(5 * nper[k], c.dt_s);  // five periods
+    err[k] = std::abs(energy(s) - e0) / (0.5 * m * v0 * v0);
+  }
+  for (int k = 0; k < 4; ++k)
+    std::printf("[ %s ] smooth contact, %3d steps/period: |dE|/E_osc = %.3e (order %.2f)\n", GetParam().c_str(),
+                nper[k], err[k], k ? std::log(err[k - 1] / err[k]) / std::log(2.0) : 0.0);
+  const double p = std::log(err[0] / err[3]) / std::log(8.0);
+  EXPECT_GT(p, GetParam() == "gear" ? 4.5 : 1.8);
+}
