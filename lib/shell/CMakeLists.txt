@@ -5,6 +5,7 @@ add_library(bd_shell
   mechanics.cpp
   shell.cpp
   tangent.cpp
+  implicit.cpp
   bench.cpp
 )
 target_link_libraries(bd_shell PUBLIC bd_core)

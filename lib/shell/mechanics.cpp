@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "core/error.hpp"
 
 namespace bd::shell {
@@ -136,4 +138,108 @@ void element_forces(const QuadratureTable& qt, const QpRef* ref, const ElementMa
   }
 }
 
+
+// ---- analytic element Hessian ----------------------------------------------------------------
+// Per quadrature point, with w_i = N_i,1 a_2 - N_i,2 a_1 (so d(a_1 x a_2)/dx_ik = e_k x w_i),
+// P = I - a3 a3^T, j = |a_1 x a_2| and a_p in {a_11, a_12, a_22} (Voigt weights 1, 2, 1):
+//   d alpha_p / dx_ik : [N_i,1 a1_k, (N_i,1 a2_k + N_i,2 a1_k)/2, N_i,2 a2_k]
+//   d beta_p  / dx_ik : N_i,p a3_k + (w_i x g_p)_k,   g_p = P a_p / j
+//   material part     : Cm Da^T C Da + Db Db^T C Db,   C = Voigt form of H^abcd
+//   membrane geometric: (n^ab N_i,a N_j,b) delta_kl
+//   bending geometric : M_i dn_jl,k + M_j dn_ik,l + v . d2n[ik, jl],  M_i = m^p N_i,p,
+//                       v = m^p a_p, dn_jl = P (e_l x w_j) / j and, for the unit normal
+//                       n(y) = y/|y| with y = a_1 x a_2,
+//                       v . d2n = (1/j^2)[-(v.u)(n.u') - (v.u')(n.u) - (v.n)(u.u') + 3 (v.n)(n.u)(n.u')]
+//                               + (N_i,1 N_j,2 - N_i,2 N_j,1) (e_k x e_l) . P v / j.
+void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementMaterial& mat,
+                     const double (&x)[kPatchSize][3], double* Hout) {
+  using M36 = Eigen::Matrix<double, 36, 36>;
+  using D36 = Eigen::Matrix<double, 3, 36>;
+  M36 H = M36::Zero();
+  D36 Da, Dbt;
+  Eigen::Matrix<double, 36, 1> P, Q;
+  for (int q = 0; q < qt.rule.n; ++q) {
+    const BasisPoint& bp = qt.basis[q];
+    const QpRef& r = ref[q];
+    const Geo g = geometry(bp, x);
+    const double al[3] = {0.5 * (dot(g.a1, g.a1) - r.A[0]), 0.5 * (dot(g.a1, g.a2) - r.A[1]),
+                          0.5 * (dot(g.a2, g.a2) - r.A[2])};
+    const double be[3] = {dot(g.a11, g.a3) - r.B[0], dot(g.a12, g.a3) - r.B[1], dot(g.a22, g.a3) - r.B[2]};
+    double n[3], m[3];
+    contract_H(r.Ainv, mat.nu, al, n);
+    contract_H(r.Ainv, mat.nu, be, m);
+    for (int k = 0; k < 3; ++k) { n[k] *= mat.Cm; m[k] *= mat.Db; }
+    const double dA = r.dA_m2;
+    // Voigt elasticity: quadratic form s:H:s = s^T C s, C = diag(1,2,1) [contract_H(e_0..2)].
+    Eigen::Matrix3d C;
+    for (int c = 0; c < 3; ++c) {
+      const double e[3] = {c == 0 ? 1.0 : 0.0, c == 1 ? 1.0 : 0.0, c == 2 ? 1.0 : 0.0};
+      double o[3];
+      contract_H(r.Ainv, mat.nu, e, o);
+      C(0, c) = o[0]; C(1, c) = 2 * o[1]; C(2, c) = o[2];
+    }
+    C = 0.5 * (C + C.transpose()).eval();
+    const V3 ap[3] = {g.a11, g.a12, g.a22};
+    V3 gp[3];
+    for (int p = 0; p < 3; ++p) gp[p] = (1.0 / g.j) * (ap[p] - dot(ap[p], g.a3) * g.a3);
+    const V3 v = m[0] * g.a11 + 2 * m[1] * g.a12 + m[2] * g.a22;
+    const double vn = dot(v, g.a3);
+    const V3 gv = (1.0 / g.j) * (v - vn * g.a3);
+    const double ij2 = 1.0 / (g.j * g.j);
+    V3 w[kPatchSize];
+    double Mi[kPatchSize];
+    double DN[kPatchSize][3][3];  // DN[i][k][l] = (P (e_l x w_i) / j)_k
+    for (int i = 0; i < kPatchSize; ++i) {
+      const double d1 = bp.d[0][i], d2 = bp.d[1][i];
+      w[i] = d1 * g.a2 - d2 * g.a1;
+      Mi[i] = m[0] * bp.dd[0][i] + 2 * m[1] * bp.dd[1][i] + m[2] * bp.dd[2][i];
+      const double a1[3] = {g.a1.x, g.a1.y, g.a1.z}, a2[3] = {g.a2.x, g.a2.y, g.a2.z}, a3[3] = {g.a3.x, g.a3.y, g.a3.z};
+      V3 wg[3];
+      for (int p = 0; p < 3; ++p) wg[p] = cross(w[i], gp[p]);
+      const V3 pn = cross(w[i], g.a3), qv = cross(w[i], v);
+      const double pk[3] = {pn.x, pn.y, pn.z}, qk[3] = {qv.x, qv.y, qv.z};
+      for (int k = 0; k < 3; ++k) {
+        const int c = 3 * i + k;
+        Da(0, c) = d1 * a1[k];
+        Da(1, c) = 0.5 * (d1 * a2[k] + d2 * a1[k]);
+        Da(2, c) = d2 * a2[k];
+        for (int p = 0; p < 3; ++p) {
+          const double wgk = k == 0 ? wg[p].x : k == 1 ? wg[p].y : wg[p].z;
+          Dbt(p, c) = bp.dd[p][i] * a3[k] + wgk;
+        }
+        P[c] = pk[k];
+        Q[c] = qk[k];
+        // column l: e_l x w_i, projected and scaled
+        const V3 el{k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0};
+        const V3 u = cross(el, w[i]);
+        const V3 pu = (1.0 / g.j) * (u - dot(u, g.a3) * g.a3);
+        DN[i][0][k] = pu.x; DN[i][1][k] = pu.y; DN[i][2][k] = pu.z;
+      }
+    }
+    H.noalias() += (dA * mat.Cm) * (Da.transpose() * C * Da);
+    H.noalias() += (dA * mat.Db) * (Dbt.transpose() * C * Dbt);
+    // Rank-2 and rank-1 parts of v . d2n: -(q p^T + p q^T) + 3 vn p p^T, scaled by 1/j^2.
+    H.noalias() += (dA * ij2) * (3 * vn * P * P.transpose() - Q * P.transpose() - P * Q.transpose());
+    const double gvx = gv.x, gvy = gv.y, gvz = gv.z;
+    for (int i = 0; i < kPatchSize; ++i)
+      for (int j = 0; j < kPatchSize; ++j) {
+        const double d1i = bp.d[0][i], d2i = bp.d[1][i], d1j = bp.d[0][j], d2j = bp.d[1][j];
+        const double s = n[0] * d1i * d1j + n[1] * (d1i * d2j + d2i * d1j) + n[2] * d2i * d2j;
+        const double wij = dot(w[i], w[j]);
+        const double cij = d1i * d2j - d2i * d1j;
+        const double wi[3] = {w[i].x, w[i].y, w[i].z}, wj[3] = {w[j].x, w[j].y, w[j].z};
+        // (e_k x e_l) . gv = eps_klm gv_m
+        const double eps[3][3] = {{0, gvz, -gvy}, {-gvz, 0, gvx}, {gvy, -gvx, 0}};
+        for (int k = 0; k < 3; ++k)
+          for (int l = 0; l < 3; ++l) {
+            double h = Mi[i] * DN[j][k][l] + Mi[j] * DN[i][l][k] - ij2 * vn * ((k == l ? wij : 0.0) - wi[l] * wj[k]) +
+                       cij * eps[k][l];
+            if (k == l) h += s;
+            H(3 * i + k, 3 * j + l) += dA * h;
+          }
+      }
+  }
+  Eigen::Map<Eigen::Matrix<double, 36, 36, Eigen::RowMajor>> out(Hout);
+  out = 0.5 * (H + H.transpose());
+}
 }  // namespace bd::shell

@@ -53,4 +53,11 @@ void element_forces(const QuadratureTable& qt, const QpRef* ref, const ElementMa
                     const double (&x)[kPatchSize][3], double (&f)[kPatchSize][3],
                     double& U_membrane, double& U_bending, ElementResultants* res = nullptr);
 
+/// Exact element Hessian d^2U/dx_i dx_j (N/m), 36 x 36 row-major (index 3 * point + xyz),
+/// overwritten: the analytic second derivative of the same discrete energy (material part
+/// D^T C D for membrane and bending strains, geometric parts from the membrane resultant, the
+/// variation of a_a,b and the first and second variation of the unit normal a_3). Symmetric.
+void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementMaterial& mat,
+                     const double (&x)[kPatchSize][3], double* H);
+
 }  // namespace bd::shell

@@ -29,8 +29,14 @@ void validate(const ShellConfig& c) {
   if (d.model != "none" && d.model != "rayleigh") is.push_back({"", "barrier.damping", d.model, "must be none or rayleigh"});
   if (!(d.damping_ratio >= 0 && d.alpha_1_s >= 0 && d.beta_s >= 0)) is.push_back({"", "barrier.damping", "", "coefficients must be >= 0"});
   const auto& i = c.integrator;
-  if (i.name != "central_difference" && i.name != "newmark")
-    is.push_back({"", "numerics.shell_integrator", i.name, "must be central_difference or newmark"});
+  if (i.name != "central_difference" && i.name != "newmark" && i.name != "generalized_alpha" && i.name != "auto")
+    is.push_back({"", "numerics.shell_integrator", i.name, "must be auto, central_difference, newmark or generalized_alpha"});
+  if (!(i.rho_inf >= 0 && i.rho_inf <= 1)) is.push_back({"", "shell.rho_inf", std::to_string(i.rho_inf), "must be in [0, 1]"});
+  if (!(i.newton_tol > 0 && i.newton_tol < 1)) is.push_back({"", "shell.newton_tol", std::to_string(i.newton_tol), "must be in (0, 1)"});
+  if (!(i.newton_max_iter >= 1)) is.push_back({"", "shell.newton_max_iter", std::to_string(i.newton_max_iter), "must be >= 1"});
+  if (!(i.refresh_ratio > 0 && i.refresh_ratio < 1)) is.push_back({"", "shell.refresh_ratio", std::to_string(i.refresh_ratio), "must be in (0, 1)"});
+  if (!(i.max_halvings >= 0 && i.max_halvings <= 20)) is.push_back({"", "shell.max_halvings", std::to_string(i.max_halvings), "must be in [0, 20]"});
+  if (!(i.auto_max_substeps >= 1)) is.push_back({"", "shell.auto_max_substeps", std::to_string(i.auto_max_substeps), "must be >= 1"});
   if (!(i.safety > 0 && i.safety <= 1)) is.push_back({"", "shell.safety", std::to_string(i.safety), "must be in (0, 1]"});
   if (!(i.max_dt_s > 0)) is.push_back({"", "shell.max_dt", std::to_string(i.max_dt_s) + " s", "must be > 0"});
   if (!is.empty()) throw InputError(is);
@@ -108,7 +114,7 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
     }
     log::info("shell damping: Rayleigh alpha = ", alpha_, " 1/s, beta = ", beta_, " s");
   }
-  if (config_.integrator.name == "central_difference") update_stable_dt();
+  if (config_.integrator.name == "central_difference" || config_.integrator.name == "auto") update_stable_dt();
 }
 
 int Shell::free_dof_map(std::vector<int>& map) const {
@@ -208,28 +214,49 @@ void Shell::check_state(const char* where) const {
 
 void Shell::advance(double dt_outer_s) {
   if (!(dt_outer_s > 0)) throw InputError({{"", "shell.advance dt", std::to_string(dt_outer_s) + " s", "must be > 0"}});
-  const bool expl = config_.integrator.name == "central_difference";
-  if (expl && config_.integrator.dt_update_interval > 0 && n_advance_ > 0 &&
-      n_advance_ % config_.integrator.dt_update_interval == 0)
+  const auto& ic = config_.integrator;
+  const bool measures = ic.name == "central_difference" || ic.name == "auto";
+  if (measures && ic.dt_update_interval > 0 && n_advance_ > 0 && n_advance_ % ic.dt_update_interval == 0)
     update_stable_dt();
   ++n_advance_;
-  const double lim = expl ? stable_dt_s() : config_.integrator.max_dt_s;
+  // Resolve "auto": explicit while its sub-step count stays small (measured costs: docs/shell.md).
+  std::string scheme = ic.name;
+  if (scheme == "auto") {
+    const int n_expl = std::max(1, int(std::ceil(dt_outer_s / stable_dt_s() * (1 - 1e-12))));
+    scheme = n_expl <= ic.auto_max_substeps ? "central_difference" : "generalized_alpha";
+  }
+  if (scheme != last_integrator_ && !last_integrator_.empty()) {
+    // Switching between schemes: both re-derive their start accelerations from the forces.
+    forces_valid_ = false;
+    nm_init_ = false;
+  }
+  const bool expl = scheme == "central_difference";
+  const double lim = expl ? stable_dt_s() : ic.max_dt_s;
   const int n = std::max(1, int(std::ceil(dt_outer_s / lim * (1 - 1e-12))));
-  if (n != last_logged_substeps_) {
-    log::info("shell: ", config_.integrator.name, " sub-steps ", n, " of dt = ", dt_outer_s / n,
+  if (n != last_logged_substeps_ || scheme != last_integrator_) {
+    log::info("shell: ", scheme, (ic.name == "auto" ? " (auto)" : ""), " sub-steps ", n, " of dt = ", dt_outer_s / n,
               " s per outer step ", dt_outer_s, " s (limit ", lim, " s)");
     last_logged_substeps_ = n;
   }
-  for (int s = 0; s < n; ++s) step(dt_outer_s / n);
+  last_integrator_ = scheme;
+  for (int s = 0; s < n; ++s) step_with(scheme, dt_outer_s / n);
   last_substeps_ = n;
   check_state("advance");
 }
 
 void Shell::step(double dt) {
-  if (config_.integrator.name == "central_difference")
+  std::string scheme = config_.integrator.name;
+  if (scheme == "auto") scheme = dt <= stable_dt_s() ? "central_difference" : "generalized_alpha";
+  if (scheme != last_integrator_ && !last_integrator_.empty()) { forces_valid_ = false; nm_init_ = false; }
+  last_integrator_ = scheme;
+  step_with(scheme, dt);
+}
+
+void Shell::step_with(const std::string& scheme, double dt) {
+  if (scheme == "central_difference")
     step_explicit(dt);
   else
-    step_newmark(dt);
+    step_implicit(dt, scheme);
   time_s_ += dt;
 }
 

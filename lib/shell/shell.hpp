@@ -35,20 +35,40 @@ struct DampingConfig {
 
 /// Time integration.
 /// "central_difference": explicit (Newmark beta = 0, gamma = 1/2), stable step from the largest
-///   eigenvalue of M^-1 K (power iteration at set-up), dt = safety * 2/omega_max; advance()
-///   sub-steps automatically.
-/// "newmark": implicit average acceleration (beta = 1/4, gamma = 1/2), Newton iterations with a
-///   sparse tangent (element-wise finite-difference Hessians of the exact gradient) and Eigen's
-///   sparse LDL^T; unconditionally stable for linear problems; advance() uses max_dt_s steps.
+///   eigenvalue of M^-1 K (power iteration), dt = safety * 2/omega_max; advance() sub-steps
+///   automatically.
+/// "newmark": implicit average acceleration (beta = 1/4, gamma = 1/2): energy conserving for
+///   linear problems, no numerical damping.
+/// "generalized_alpha": implicit Chung & Hulbert (1993) generalised-alpha, second order, with
+///   high-frequency spectral radius rho_inf (1 = average acceleration with mid-point forces,
+///   0 = asymptotic annihilation): damps the unresolved membrane modes of a net stepped far
+///   above its explicit limit.
+/// "auto" (default): per advance(), explicit when it needs at most auto_max_substeps
+///   sub-steps, generalized_alpha otherwise (threshold from the measured costs, docs/shell.md).
+/// Implicit steps solve the incremental problem by modified Newton: analytic tangent, sparse
+/// LDL^T with the symbolic factorisation computed once, the factor reused across iterations
+/// and steps while the residual falls by at least `refresh_ratio` per iteration, a line search
+/// on the directional derivative of the incremental potential, and step halving when Newton
+/// fails (up to max_halvings times).
 struct IntegratorConfig {
-  std::string name = "central_difference";
+  std::string name = "auto";
   double safety = 0.8;            ///< fraction of the explicit stability limit
-  double newton_tol = 1e-10;      ///< relative residual tolerance (newmark)
-  int newton_max_iter = 30;       ///< Newton iteration cap per step (newmark)
-  double max_dt_s = 1e-3;         ///< largest implicit step used by advance() (newmark)
+  double newton_tol = 1e-8;       ///< relative residual tolerance (implicit): |r|_inf <= tol * force scale
+  int newton_max_iter = 30;       ///< Newton iteration cap per step (implicit)
+  double max_dt_s = 2.5e-3;       ///< largest implicit step used by advance() (s)
+  double rho_inf = 0.5;           ///< generalized_alpha high-frequency spectral radius, [0, 1]
+  double refresh_ratio = 0.3;     ///< refresh tangent + factor when |r_k+1| / |r_k| exceeds this
+  int max_halvings = 6;           ///< implicit step halvings on Newton failure before giving up
+  int auto_max_substeps = 8;      ///< "auto": explicit while it needs at most this many sub-steps
   /// Re-measure the explicit stable step every this many advance() calls (0: never), since
   /// membrane tension raises omega_max as the barrier deforms.
   int dt_update_interval = 500;
+};
+
+/// Counters of the implicit solver since construction (for benchmarks and logs).
+struct ImplicitStats {
+  long steps = 0, newton_iterations = 0, force_evaluations = 0, tangents = 0, factorisations = 0,
+       halvings = 0, line_searches = 0;
 };
 
 struct ShellConfig {
@@ -112,6 +132,10 @@ class Shell {
   double omega_max_rad_s() { stable_dt_s(); return omega_max_; }
   /// Sub-steps used by the last advance().
   int last_substeps() const { return last_substeps_; }
+  /// Integrator used by the last advance() ("central_difference", "newmark" or
+  /// "generalized_alpha"; "auto" resolves to one of them).
+  const std::string& last_integrator() const { return last_integrator_; }
+  const ImplicitStats& implicit_stats() const;
 
   /// Override thickness (m) and Young's modulus (Pa) of element e (the rim factor is NOT applied
   /// on top). Updates the lumped masses and invalidates the cached explicit stable step.
@@ -162,7 +186,16 @@ class Shell {
 
  private:
   void step_explicit(double dt);
-  void step_newmark(double dt);
+  /// One implicit step of exactly dt (scheme from `scheme`); on Newton failure restores the
+  /// state and takes two half steps (recursively, up to max_halvings).
+  void step_implicit(double dt, const std::string& scheme, int depth = 0);
+  bool try_implicit(double dt, const std::string& scheme);  // false: Newton failed, state restored
+  void step_with(const std::string& scheme, double dt);
+  struct Implicit;                   // tangent pattern, factor, scratch (implicit.cpp)
+  Implicit& implicit();
+  struct ImplicitDeleter { void operator()(Implicit* p) const; };
+  std::unique_ptr<Implicit, ImplicitDeleter> imp_;
+  std::string last_integrator_;
   void check_state(const char* where) const;
 
   ShellConfig config_;

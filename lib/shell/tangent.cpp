@@ -10,36 +10,25 @@
 
 namespace bd::shell {
 
+namespace {
+// Element Hessians (about 2 force evaluations of work each) go parallel above this size.
+constexpr int kParallelHessianElements = 10000;
+}  // namespace
+
 Eigen::SparseMatrix<double> Shell::tangent_stiffness(const double* x, const double* y, const double* z,
                                                      const std::vector<int>& map, int n_dof) const {
   const int ne = n_elements(), nn = n_nodes(), nq = qt_.rule.n;
   std::vector<double> xc(mesh_.n_control()), yc(xc.size()), zc(xc.size());
   expand_to_control(mesh_, x, y, z, xc.data(), yc.data(), zc.data());
-  const double eps = 1e-5 * mesh_.spacing_m;
   std::vector<double> He(size_t(ne) * 36 * 36);
-#pragma omp parallel for schedule(dynamic, 16) if (ne >= 200)  // 72 element evaluations each
+#pragma omp parallel for schedule(static) if (ne >= kParallelHessianElements)
   for (int e = 0; e < ne; ++e) {
-    double xe[kPatchSize][3], fp[kPatchSize][3], fm[kPatchSize][3];
+    double xe[kPatchSize][3];
     for (int q = 0; q < kPatchSize; ++q) {
       const int c = mesh_.patch[e][q];
       xe[q][0] = xc[c]; xe[q][1] = yc[c]; xe[q][2] = zc[c];
     }
-    double a, b;
-    double* H = &He[size_t(e) * 1296];
-    for (int col = 0; col < 36; ++col) {
-      double& v = xe[col / 3][col % 3];
-      const double v0 = v;
-      v = v0 + eps;
-      element_forces(qt_, &ref_[size_t(e) * nq], mat_[e], xe, fp, a, b);
-      v = v0 - eps;
-      element_forces(qt_, &ref_[size_t(e) * nq], mat_[e], xe, fm, a, b);
-      v = v0;
-      for (int row = 0; row < 36; ++row)
-        H[row * 36 + col] = (fp[row / 3][row % 3] - fm[row / 3][row % 3]) / (2 * eps);
-    }
-    // Symmetrise (the exact Hessian is symmetric; this removes finite-difference noise).
-    for (int r = 0; r < 36; ++r)
-      for (int c = r + 1; c < 36; ++c) H[r * 36 + c] = H[c * 36 + r] = 0.5 * (H[r * 36 + c] + H[c * 36 + r]);
+    element_hessian(qt_, &ref_[size_t(e) * nq], mat_[e], xe, &He[size_t(e) * 1296]);
   }
   // Expand control points into real nodes (ghost rules) and keep only mapped DOFs.
   auto expand = [&](int c, std::vector<std::pair<int, double>>& out) {
@@ -210,121 +199,6 @@ double Shell::first_frequency_rad_s(std::vector<double>* mode) const {
       if (map[i] >= 0) (*mode)[i] = v[map[i]];
   }
   return std::sqrt(std::max(lam, 0.0));
-}
-
-void Shell::step_newmark(double dt) {
-  // Average acceleration (beta = 1/4, gamma = 1/2), modified Newton with the tangent at the start
-  // of the step (refreshed when convergence slows):
-  //   a1 = 4/dt^2 (x1 - x0 - dt v0) - a0,  v1 = 2/dt (x1 - x0) - v0,
-  //   r(x1) = M a1 + alpha M v1 + beta K0 v1 + f_int(x1) - f_ext = 0.
-  const int nn = n_nodes();
-  std::vector<int> map;
-  const int nf = free_dof_map(map);
-  std::vector<double> fx(nn), fy(nn), fz(nn);
-  if (!nm_init_ || !forces_valid_) {
-    internal_forces(x_m.data(), y_m.data(), z_m.data(), fx.data(), fy.data(), fz.data(), nullptr, nullptr, nullptr);
-    for (int i = 0; i < nn; ++i) {
-      const double im = mesh_.fixed[i] ? 0.0 : 1.0 / mass_[i];
-      nm_ax_[i] = im * (fx_ext_N[i] - fx[i]) - alpha_ * vx_m_s[i];
-      nm_ay_[i] = im * (fy_ext_N[i] - fy[i]) - alpha_ * vy_m_s[i];
-      nm_az_[i] = im * (fz_ext_N[i] - fz[i]) - alpha_ * vz_m_s[i];
-    }
-    nm_init_ = forces_valid_ = true;
-  }
-  const std::vector<double> x0 = x_m, y0 = y_m, z0 = z_m;
-  Eigen::SparseMatrix<double> K0 = tangent_stiffness(x_m.data(), y_m.data(), z_m.data(), map, nf);
-  Eigen::VectorXd mdiag(nf);
-  for (int i = 0; i < nn; ++i)
-    for (int k = 0; k < 3; ++k)
-      if (map[3 * i + k] >= 0) mdiag[map[3 * i + k]] = mass_[i];
-  const double c0 = 4 / (dt * dt) + 2 * alpha_ / dt, c1 = 1 + 2 * beta_ / dt;
-  auto factor = [&](const Eigen::SparseMatrix<double>& K) {
-    Eigen::SparseMatrix<double> J = c1 * K;
-    for (int i = 0; i < nf; ++i) J.coeffRef(i, i) += c0 * mdiag[i];
-    auto s = std::make_unique<Solver>(J);
-    if (s->info() != Eigen::Success) throw NumericalError("shell", log::cat("newmark: factorisation failed at t = ", time_s_, " s"));
-    return s;
-  };
-  auto solver = factor(K0);
-  // Predictor: constant acceleration.
-  for (int i = 0; i < nn; ++i) {
-    if (mesh_.fixed[i]) continue;
-    x_m[i] += dt * vx_m_s[i] + 0.25 * dt * dt * nm_ax_[i];
-    y_m[i] += dt * vy_m_s[i] + 0.25 * dt * dt * nm_ay_[i];
-    z_m[i] += dt * vz_m_s[i] + 0.25 * dt * dt * nm_az_[i];
-  }
-  Eigen::VectorXd r(nf), v1(nf), Kv;
-  double rn_prev = 1e300;
-  int it = 0;
-  for (;; ++it) {
-    internal_forces(x_m.data(), y_m.data(), z_m.data(), fx.data(), fy.data(), fz.data(), nullptr, nullptr, nullptr);
-    for (int i = 0; i < nn; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int d = map[3 * i + k];
-        if (d < 0) continue;
-        const double x1 = k == 0 ? x_m[i] : k == 1 ? y_m[i] : z_m[i];
-        const double xo = k == 0 ? x0[i] : k == 1 ? y0[i] : z0[i];
-        const double vo = k == 0 ? vx_m_s[i] : k == 1 ? vy_m_s[i] : vz_m_s[i];
-        v1[d] = 2 / dt * (x1 - xo) - vo;
-      }
-    if (beta_ > 0) Kv = beta_ * (K0 * v1);
-    double scale = 0;
-    for (int i = 0; i < nn; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int d = map[3 * i + k];
-        if (d < 0) continue;
-        const double x1 = k == 0 ? x_m[i] : k == 1 ? y_m[i] : z_m[i];
-        const double xo = k == 0 ? x0[i] : k == 1 ? y0[i] : z0[i];
-        const double vo = k == 0 ? vx_m_s[i] : k == 1 ? vy_m_s[i] : vz_m_s[i];
-        const double ao = k == 0 ? nm_ax_[i] : k == 1 ? nm_ay_[i] : nm_az_[i];
-        const double fi = k == 0 ? fx[i] : k == 1 ? fy[i] : fz[i];
-        const double fe = k == 0 ? fx_ext_N[i] : k == 1 ? fy_ext_N[i] : fz_ext_N[i];
-        const double a1 = 4 / (dt * dt) * (x1 - xo - dt * vo) - ao;
-        const double inert = mass_[i] * (a1 + alpha_ * v1[d]);
-        r[d] = inert + fi - fe + (beta_ > 0 ? Kv[d] : 0.0);
-        scale = std::max({scale, std::abs(inert), std::abs(fi), std::abs(fe)});
-      }
-    const double rn = r.lpNorm<Eigen::Infinity>();
-    if (!std::isfinite(rn)) throw NumericalError("shell", log::cat("newmark: non-finite residual at t = ", time_s_, " s"));
-    if (rn <= config_.integrator.newton_tol * std::max(scale, 1e-300) || rn == 0) break;
-    // Round-off floor: the residual stopped decreasing while already tiny against the forces.
-    if (it > 1 && rn > 0.5 * rn_prev && rn <= 1e-6 * scale) break;
-    if (it >= config_.integrator.newton_max_iter)
-      throw NumericalError("shell", log::cat("newmark: Newton did not converge in ", it, " iterations at t = ", time_s_,
-                                             " s (residual ", rn, " N); reduce max_dt"));
-    if (it > 0 && rn > 0.25 * rn_prev)  // slow convergence: refresh the tangent
-      solver = factor(tangent_stiffness(x_m.data(), y_m.data(), z_m.data(), map, nf));
-    rn_prev = rn;
-    const Eigen::VectorXd d = solver->solve(-r);
-    for (int i = 0; i < nn; ++i) {
-      if (map[3 * i] >= 0) x_m[i] += d[map[3 * i]];
-      if (map[3 * i + 1] >= 0) y_m[i] += d[map[3 * i + 1]];
-      if (map[3 * i + 2] >= 0) z_m[i] += d[map[3 * i + 2]];
-    }
-  }
-  // Update velocities and accelerations; external work (trapezoidal with f_ext held).
-  double wext = 0, wd = 0;
-  for (int i = 0; i < nn; ++i) {
-    if (mesh_.fixed[i]) { nm_ax_[i] = nm_ay_[i] = nm_az_[i] = 0; continue; }
-    double* xs[3] = {&x_m[i], &y_m[i], &z_m[i]};
-    const double xo[3] = {x0[i], y0[i], z0[i]};
-    double* vs[3] = {&vx_m_s[i], &vy_m_s[i], &vz_m_s[i]};
-    double* as[3] = {&nm_ax_[i], &nm_ay_[i], &nm_az_[i]};
-    const double fe[3] = {fx_ext_N[i], fy_ext_N[i], fz_ext_N[i]};
-    for (int k = 0; k < 3; ++k) {
-      const double dx = *xs[k] - xo[k];
-      const double v1k = 2 / dt * dx - *vs[k];
-      const double a1 = 4 / (dt * dt) * (dx - dt * *vs[k]) - *as[k];
-      wext += fe[k] * dx;
-      wd += alpha_ * mass_[i] * 0.5 * (v1k + *vs[k]) * dx;
-      *vs[k] = v1k;
-      *as[k] = a1;
-    }
-  }
-  work_ext_ += wext;
-  work_damp_ += wd;
-  forces_valid_ = true;
-  last_substeps_ = it;
 }
 
 }  // namespace bd::shell
