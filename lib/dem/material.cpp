@@ -136,6 +136,47 @@ double hertz_max_overlap(double m_star_kg, double R_star_m, double E_star_Pa, do
   return std::pow(15.0 * m_star_kg * v_m_s * v_m_s / (16.0 * E_star_Pa * std::sqrt(R_star_m)), 0.4);
 }
 
+double brilliantov_peak_damping_ratio(double A_s, double m_star_kg, double R_star_m, double E_star_Pa,
+                                      double v_m_s) {
+  const double d = hertz_max_overlap(m_star_kg, R_star_m, E_star_Pa, v_m_s);
+  const double s = std::sqrt(R_star_m * d);
+  const double k = 2.0 * E_star_Pa * s, c = 4.0 / 3.0 * E_star_Pa * s * A_s;
+  return c / (2.0 * std::sqrt(k * m_star_kg));
+}
+
+namespace {
+// Largest linearly stable omega dt against the damping ratio (bench/dem/gear_stability.py,
+// spectral radius <= 1 + 1e-6), piecewise linear; beyond the last point limit ~ 1 / zeta.
+struct StabilityTable {
+  const double* zeta;
+  const double* limit;
+  int n;
+};
+double table_limit(const StabilityTable& t, double z) {
+  if (z <= t.zeta[0]) return t.limit[0];
+  for (int k = 1; k < t.n; ++k)
+    if (z <= t.zeta[k]) {
+      const double f = (z - t.zeta[k - 1]) / (t.zeta[k] - t.zeta[k - 1]);
+      return t.limit[k - 1] + f * (t.limit[k] - t.limit[k - 1]);
+    }
+  return t.limit[t.n - 1] * t.zeta[t.n - 1] / z;
+}
+constexpr double kZn[] = {0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8};
+constexpr double kGearN[] = {0.327, 0.627, 0.499, 0.336, 0.246, 0.157, 0.100};
+constexpr double kVerletN[] = {2.0, 1.902, 1.810, 1.640, 1.488, 1.236, 0.961};
+constexpr double kZt[] = {0.0, 0.041, 0.1, 0.215};
+constexpr double kGearT[] = {0.696, 0.559, 0.416, 0.259};
+constexpr double kVerletT[] = {2.0, 1.852, 1.661, 1.351};
+}  // namespace
+
+double min_stable_steps_per_contact(const std::string& integrator, double zeta_n, double zeta_t) {
+  const bool gear = integrator == "gear";
+  const double ln = table_limit({kZn, gear ? kGearN : kVerletN, 7}, std::max(0.0, zeta_n));
+  const double lt = table_limit({kZt, gear ? kGearT : kVerletT, 4}, std::max(0.0, zeta_t));
+  // omega_max t_c = 4.03 (normal, tangent stiffness at the largest overlap); omega_t = 1.69 omega_n
+  return std::max(4.03 / ln, 1.69 * 4.03 / lt);
+}
+
 double rayleigh_time_step(double radius_m, const Material& m) {
   const double G = m.E_Pa / (2.0 * (1.0 + m.nu));
   return std::numbers::pi * radius_m * std::sqrt(m.density_kg_m3 / G) / (0.1631 * m.nu + 0.8766);

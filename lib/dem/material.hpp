@@ -76,6 +76,21 @@ double hertz_max_overlap(double m_star_kg, double R_star_m, double E_star_Pa, do
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766) [s], G = E/(2(1+nu)).
 double rayleigh_time_step(double radius_m, const Material& m);
 
+/// Damping ratio c / (2 sqrt(k m*)) of a Brilliantov contact (paper Eq. 2.6) at the largest
+/// overlap of a collision at v [m/s], with the tangent stiffness k = 2 E* sqrt(R* delta_max) and
+/// c = (4/3) E* sqrt(R* delta_max) A. Equals A omega_max / 3 = 1.343 A / t_c, since
+/// omega_max t_c = 4.03 for every Hertz collision. [-]
+double brilliantov_peak_damping_ratio(double A_s, double m_star_kg, double R_star_m, double E_star_Pa,
+                                      double v_m_s);
+
+/// Smallest steps per Hertz contact (t_c / dt) at which the integrator ("gear" or "verlet", as
+/// implemented here) is linearly stable on a binary contact with the peak normal damping ratio
+/// zeta_n and the tangential-spring damping ratio zeta_t (Mindlin spring, sphere: omega_t =
+/// 1.69 omega_n). From the spectral radii of bench/dem/gear_stability.py (docs/dem.md Sec. 6):
+/// largest stable omega dt of Gear falls from 0.63 at zeta 0.05 to 0.10 at 0.8, Verlet's from 1.90
+/// to 0.96. A floor, not a guarantee: dense packings have higher network frequencies.
+double min_stable_steps_per_contact(const std::string& integrator, double zeta_n, double zeta_t);
+
 /// The time step chosen for a grain set and why (printed by dem::System).
 struct TimeStepPlan {
   double t_contact_s = 0.0;   ///< Hertz contact time of the smallest pair at v_max [s]

@@ -123,6 +123,28 @@ void System::initialise() {
     log::info("dem: elastic overlap at v_max for the smallest pair: ", dmax / r_min,
               " of the radius (SPEC: keep below 0.05)");
   }
+  {
+    // Linear stability floor of the integrator for the stiffest damped contacts: the smallest
+    // grains (pair and against a wall) at v_max (docs/dem.md Sec. 6).
+    const Material& m0 = materials_[0];
+    const double mg = m0.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r_min * r_min * r_min;
+    const PairParams& pp = pairs_[0];
+    const PairParams& pw = wall_pairs_[0];
+    const double zn = std::max(
+        brilliantov_peak_damping_ratio(pp.A_s, 0.5 * mg, 0.5 * r_min, pp.E_star_Pa, cfg_.v_max_m_s),
+        brilliantov_peak_damping_ratio(pw.A_s, mg, r_min, pw.E_star_Pa, cfg_.v_max_m_s));
+    const double zt = tang_ == TangentialKind::spring && pp.gamma_t_kg_s < 0.0 ? pp.zeta_t : 0.0;
+    const double need = min_stable_steps_per_contact(cfg_.integrator, zn, zt);
+    const double have = plan_.t_contact_s / plan_.dt_s;
+    log::info("dem: peak damping ratio ", zn, " (smallest grains at v_max), tangential ", zt, "; ",
+              cfg_.integrator, " is linearly stable on a binary contact from ", need,
+              " steps per contact (gear ", min_stable_steps_per_contact("gear", zn, zt), ", verlet ",
+              min_stable_steps_per_contact("verlet", zn, zt), "); this run: ", have);
+    if (have < need)
+      log::warn("dem: ", have, " steps per contact is below the linear stability floor of ", need, " for ",
+                cfg_.integrator, " at damping ratio ", zn,
+                " (dense packings need more); use more steps or integrator verlet (docs/dem.md Sec. 6)");
+  }
   skin_m_ = cfg_.skin_m >= 0.0 ? cfg_.skin_m : 0.2 * r_max;
   n_threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
   fbuf_.assign(n_threads_, std::vector<Vec3>(n, Vec3::Zero()));

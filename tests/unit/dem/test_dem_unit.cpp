@@ -54,6 +54,30 @@ TEST(Material, BrilliantovSeriesFirstOrder) {
   EXPECT_NEAR(brilliantov_restitution(beta), 0.7, 1e-8);
 }
 
+TEST(Material, PeakDampingRatioAndStabilityFloor) {
+  // zeta at the largest overlap = A omega_max / 3 with omega_max t_c = 4.03 for any Hertz
+  // collision (tangent stiffness 2 E* sqrt(R* delta_max); 4.03 = 1.369 x 2.944, rounded): 0.5 %.
+  Material m;
+  m.E_Pa = 2e9;
+  m.restitution = 0.5;
+  const double r = 0.1, mass = m.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const PairParams p = derive_pair(m, m, 0.175, 1.0, false);
+  const double tc = hertz_contact_time(0.5 * mass, 0.5 * r, p.E_star_Pa, 10.0);
+  const double z = brilliantov_peak_damping_ratio(p.A_s, 0.5 * mass, 0.5 * r, p.E_star_Pa, 10.0);
+  EXPECT_NEAR(z, p.A_s * 4.03 / (3.0 * tc), 0.005 * z);
+  // The standard-case grains (z = 0.81, zeta_t = 0.215): the dense impact of
+  // tests/verification/dem/test_dense_impact.cpp blows up with Gear at 30 steps per contact and
+  // runs at 40 (docs/dem.md Sec. 6), so the Gear floor must lie in (30, 45]; Verlet's below 10.
+  const double ng = min_stable_steps_per_contact("gear", z, p.zeta_t);
+  const double nv = min_stable_steps_per_contact("verlet", z, p.zeta_t);
+  EXPECT_GT(ng, 30.0);
+  EXPECT_LE(ng, 45.0);
+  EXPECT_LT(nv, 10.0);
+  // more damping never lowers the floor
+  EXPECT_GE(min_stable_steps_per_contact("gear", 1.2 * z, p.zeta_t), ng);
+  EXPECT_GE(min_stable_steps_per_contact("gear", 0.5, 0.0), min_stable_steps_per_contact("gear", 0.3, 0.0));
+}
+
 TEST(Contact, HertzNormalAndClamp) {
   const double F = hertz_brilliantov_normal(1e-4, 0.0, 0.05, 1e9, 0.0);
   EXPECT_NEAR(F, 4.0 / 3.0 * 1e9 * std::sqrt(0.05) * std::pow(1e-4, 1.5), 1e-9);
