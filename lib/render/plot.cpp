@@ -52,40 +52,90 @@ void draw_plot(cairo_t* cr, double w, double h, const PlotSpec& p, double s) {
   cairo_rectangle(cr, 0, 0, w, h);
   cairo_fill(cr);
 
-  double x0 = 1e300, x1 = -1e300, y1 = 0;
+  // Axis ranges in plotted coordinates (log10 of the value on a log axis; y in display units).
+  auto tx = [&](double x) { return p.log_x ? std::log10(x) : x; };
+  auto ty = [&](double y) { return p.log_y ? std::log10(y / p.y_unit) : y / p.y_unit; };
+  auto usable = [&](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!p.log_x || x > 0) && (!p.log_y || y > 0);
+  };
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = p.log_y ? -1e300 : 0;
+  auto extend = [&](double x, double y) {
+    if (!usable(x, y)) return;
+    x0 = std::min(x0, tx(x));
+    x1 = std::max(x1, tx(x));
+    y0 = std::min(y0, ty(y));
+    y1 = std::max(y1, ty(y));
+  };
   for (const auto& c : p.curves)
-    for (size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
-      x0 = std::min(x0, c.x[i]);
-      x1 = std::max(x1, c.x[i]);
-      y1 = std::max(y1, c.y[i] / p.y_unit);
-    }
-  if (!(x1 > x0)) x0 = 0, x1 = 1;
-  if (!(y1 > 0)) y1 = 1;
-  const double ys = nice_step(y1 * 1.08, 6), xs = nice_step(x1 - x0, 10);
-  const double ytop = std::ceil(y1 * 1.12 / ys) * ys;
+    for (size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) extend(c.x[i], c.y[i]);
+  for (const auto& mk : p.marks) extend(mk.x, mk.y);
+  double ybot = 0, ytop = 0, ys = 1, xs = 1;
+  if (p.log_x) {
+    if (!(x1 >= x0)) x0 = 0, x1 = 1;
+    x0 = std::floor(x0 - 0.1), x1 = std::ceil(x1 + 0.1);  // a tenth of a decade clear of the frame
+    if (x1 - x0 < 1) x1 = x0 + 1;
+  } else {
+    if (!(x1 > x0)) x0 = 0, x1 = 1;
+    xs = nice_step(x1 - x0, 10);
+  }
+  if (p.log_y) {
+    if (!(y1 >= y0)) y0 = 0, y1 = 1;
+    ybot = std::floor(y0 - 0.1), ytop = std::ceil(y1 + 0.1);
+    if (ytop - ybot < 1) ytop = ybot + 1;
+  } else {
+    if (!(y1 > 0)) y1 = 1;
+    ys = nice_step(y1 * 1.08, 6);
+    ytop = std::ceil(y1 * 1.12 / ys) * ys;
+  }
   const double L = 120 * s, R = 40 * s, T = (p.title.empty() ? 30 : 75) * s, B = 95 * s;
   const double pw = w - L - R, ph = h - T - B;
+  // X, Y take plotted coordinates (after tx / ty); PX, PY take data values.
   auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * pw; };
-  auto Y = [&](double y) { return T + ph - y / ytop * ph; };
+  auto Y = [&](double y) { return T + ph - (y - ybot) / (ytop - ybot) * ph; };
+  auto PX = [&](double x) { return X(tx(x)); };
+  auto PY = [&](double y) { return Y(ty(y)); };
 
-  // Grid and ticks.
+  // Grid and ticks: nice steps on a linear axis, decades (minor lines at 2..9) on a log axis.
   font(cr, 22 * s);
   cairo_set_line_width(cr, 1.0 * s);
-  for (double y = 0; y <= ytop + 1e-9 * ys; y += ys) {
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, L, Y(y));
-    cairo_line_to(cr, L + pw, Y(y));
+  auto decade = [](double k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", std::pow(10.0, k));
+    return std::string(b);
+  };
+  auto grid_line = [&](double xa, double ya, double xb, double yb, double grey) {
+    cairo_set_source_rgb(cr, grey, grey, grey);
+    cairo_move_to(cr, xa, ya);
+    cairo_line_to(cr, xb, yb);
     cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text_at(cr, L - 12 * s, Y(y), fmt(y, ys), 1.0, 0.5);
+  };
+  if (p.log_y) {
+    for (double k = ybot; k <= ytop + 1e-9; k += 1) {
+      grid_line(L, Y(k), L + pw, Y(k), 0.85);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text_at(cr, L - 12 * s, Y(k), decade(k), 1.0, 0.5);
+      for (int m = 2; m <= 9 && k + 1 <= ytop + 1e-9; ++m) grid_line(L, Y(k + std::log10(m)), L + pw, Y(k + std::log10(m)), 0.94);
+    }
+  } else {
+    for (double y = 0; y <= ytop + 1e-9 * ys; y += ys) {
+      grid_line(L, Y(y), L + pw, Y(y), 0.88);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text_at(cr, L - 12 * s, Y(y), fmt(y, ys), 1.0, 0.5);
+    }
   }
-  for (double x = std::ceil(x0 / xs) * xs; x <= x1 + 1e-9 * xs; x += xs) {
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, X(x), T);
-    cairo_line_to(cr, X(x), T + ph);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text_at(cr, X(x), T + ph + 12 * s, fmt(x, xs), 0.5, 0.0);
+  if (p.log_x) {
+    for (double k = x0; k <= x1 + 1e-9; k += 1) {
+      grid_line(X(k), T, X(k), T + ph, 0.85);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text_at(cr, X(k), T + ph + 12 * s, decade(k), 0.5, 0.0);
+      for (int m = 2; m <= 9 && k + 1 <= x1 + 1e-9; ++m) grid_line(X(k + std::log10(m)), T, X(k + std::log10(m)), T + ph, 0.94);
+    }
+  } else {
+    for (double x = std::ceil(x0 / xs) * xs; x <= x1 + 1e-9 * xs; x += xs) {
+      grid_line(X(x), T, X(x), T + ph, 0.88);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text_at(cr, X(x), T + ph + 12 * s, fmt(x, xs), 0.5, 0.0);
+    }
   }
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_set_line_width(cr, 1.6 * s);
@@ -115,11 +165,35 @@ void draw_plot(cairo_t* cr, double w, double h, const PlotSpec& p, double s) {
     cairo_set_line_width(cr, c.width * s);
     const double dash[2] = {10 * s, 6 * s};
     cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0);
-    cairo_move_to(cr, X(c.x[0]), Y(c.y[0] / p.y_unit));
-    for (size_t i = 1; i < n; ++i) cairo_line_to(cr, X(c.x[i]), Y(c.y[i] / p.y_unit));
+    bool pen = false;  // a point a log axis cannot show breaks the line
+    for (size_t i = 0; i < n; ++i) {
+      if (!usable(c.x[i], c.y[i])) {
+        pen = false;
+        continue;
+      }
+      if (pen) cairo_line_to(cr, PX(c.x[i]), PY(c.y[i]));
+      else cairo_move_to(cr, PX(c.x[i]), PY(c.y[i]));
+      pen = true;
+    }
     cairo_stroke(cr);
+    if (c.points)
+      for (size_t i = 0; i < n; ++i)
+        if (usable(c.x[i], c.y[i])) {
+          cairo_arc(cr, PX(c.x[i]), PY(c.y[i]), 3.2 * c.width * s, 0, 2 * M_PI);
+          cairo_fill(cr);
+        }
   }
   cairo_set_dash(cr, nullptr, 0, 0);
+  // Labelled points.
+  font(cr, 22 * s, true);
+  for (const auto& mk : p.marks) {
+    if (!usable(mk.x, mk.y)) continue;
+    cairo_set_source_rgb(cr, 0.75, 0.1, 0.1);
+    cairo_arc(cr, PX(mk.x), PY(mk.y), 7 * s, 0, 2 * M_PI);
+    cairo_fill(cr);
+    const bool right_half = PX(mk.x) > L + 0.6 * pw;
+    text_at(cr, PX(mk.x) + (right_half ? -14 : 14) * s, PY(mk.y) - 10 * s, mk.label, right_half ? 1.0 : 0.0, 1.0);
+  }
 
   // Markers: F_P, F_S lines; t_S arrow from first contact to the peak; t_H bracket at half height.
   const auto& m = p.markers;
@@ -130,54 +204,54 @@ void draw_plot(cairo_t* cr, double w, double h, const PlotSpec& p, double s) {
     cairo_set_line_width(cr, 1.8 * s);
     cairo_set_dash(cr, dash, 2, 0);
     cairo_set_source_rgb(cr, red[0], red[1], red[2]);
-    cairo_move_to(cr, L, Y(m.F_P_N / p.y_unit));
-    cairo_line_to(cr, L + pw, Y(m.F_P_N / p.y_unit));
+    cairo_move_to(cr, L, PY(m.F_P_N));
+    cairo_line_to(cr, L + pw, PY(m.F_P_N));
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, grn[0], grn[1], grn[2]);
-    cairo_move_to(cr, L, Y(m.F_S_N / p.y_unit));
-    cairo_line_to(cr, L + pw, Y(m.F_S_N / p.y_unit));
+    cairo_move_to(cr, L, PY(m.F_S_N));
+    cairo_line_to(cr, L + pw, PY(m.F_S_N));
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
     char b[96];
     cairo_set_source_rgb(cr, red[0], red[1], red[2]);
     std::snprintf(b, sizeof b, "F_P = %.0f kN", m.F_P_N / 1e3);
-    text_at(cr, L + pw - 10 * s, Y(m.F_P_N / p.y_unit) - 8 * s, b, 1.0, 1.0);
-    cairo_arc(cr, X(m.t_peak_s), Y(m.F_P_N / p.y_unit), 7 * s, 0, 2 * M_PI);
+    text_at(cr, L + pw - 10 * s, PY(m.F_P_N) - 8 * s, b, 1.0, 1.0);
+    cairo_arc(cr, PX(m.t_peak_s), PY(m.F_P_N), 7 * s, 0, 2 * M_PI);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, grn[0], grn[1], grn[2]);
     std::snprintf(b, sizeof b, "F_S = %.0f kN", m.F_S_N / 1e3);
-    text_at(cr, L + pw - 10 * s, Y(m.F_S_N / p.y_unit) - 8 * s, b, 1.0, 1.0);
+    text_at(cr, L + pw - 10 * s, PY(m.F_S_N) - 8 * s, b, 1.0, 1.0);
     // t_S: arrow along the bottom of the frame.
     const double ya = T + ph - 30 * s;
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     cairo_set_line_width(cr, 1.6 * s);
-    for (double tx : {m.t_contact_s, m.t_peak_s}) {
-      cairo_move_to(cr, X(tx), T + ph);
-      cairo_line_to(cr, X(tx), ya - 14 * s);
+    for (double t : {m.t_contact_s, m.t_peak_s}) {
+      cairo_move_to(cr, PX(t), T + ph);
+      cairo_line_to(cr, PX(t), ya - 14 * s);
     }
     cairo_stroke(cr);
     auto arrow = [&](double xa, double xb, double y) {
-      cairo_move_to(cr, X(xa), y);
-      cairo_line_to(cr, X(xb), y);
+      cairo_move_to(cr, PX(xa), y);
+      cairo_line_to(cr, PX(xb), y);
       cairo_stroke(cr);
       for (double xe : {xa, xb}) {
         const double d = xe == xa ? 1 : -1;
-        cairo_move_to(cr, X(xe), y);
-        cairo_line_to(cr, X(xe) + d * 12 * s, y - 6 * s);
-        cairo_line_to(cr, X(xe) + d * 12 * s, y + 6 * s);
+        cairo_move_to(cr, PX(xe), y);
+        cairo_line_to(cr, PX(xe) + d * 12 * s, y - 6 * s);
+        cairo_line_to(cr, PX(xe) + d * 12 * s, y + 6 * s);
         cairo_close_path(cr);
         cairo_fill(cr);
       }
     };
     arrow(m.t_contact_s, m.t_peak_s, ya);
     std::snprintf(b, sizeof b, "t_S = %.2f s", m.t_peak_s - m.t_contact_s);
-    text_at(cr, X(m.t_peak_s) + 12 * s, ya, b, 0.0, 0.5);
+    text_at(cr, PX(m.t_peak_s) + 12 * s, ya, b, 0.0, 0.5);
     // t_H at half height.
-    const double yh = Y((m.F_S_N + 0.5 * (m.F_P_N - m.F_S_N)) / p.y_unit);
+    const double yh = PY(m.F_S_N + 0.5 * (m.F_P_N - m.F_S_N));
     cairo_set_source_rgb(cr, 0.45, 0.1, 0.55);
     arrow(m.t_half_begin_s, m.t_half_end_s, yh);
     std::snprintf(b, sizeof b, "t_H = %.2f s", m.t_half_end_s - m.t_half_begin_s);
-    text_at(cr, X(m.t_half_end_s) + 12 * s, yh, b, 0.0, 0.5);
+    text_at(cr, PX(m.t_half_end_s) + 12 * s, yh, b, 0.0, 0.5);
   }
   if (p.synthetic) {
     font(cr, 64 * s, true);
@@ -190,26 +264,33 @@ void draw_plot(cairo_t* cr, double w, double h, const PlotSpec& p, double s) {
   }
   cairo_restore(cr);
 
-  // Legend (top left inside the frame, outside the clip so it is never cut).
+  // Legend (top left, or top right, inside the frame; outside the clip so it is never cut).
   font(cr, 21 * s);
+  double lw = 0;
+  for (const auto& c : p.curves) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, c.label.c_str(), &e);
+    lw = std::max(lw, e.x_advance + 70 * s);
+  }
+  const double lx = p.legend_right ? L + pw - 20 * s - lw : L;
   double ly = T + 18 * s;
   for (const auto& c : p.curves) {
     if (c.label.empty()) continue;
     cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
     cairo_text_extents_t e;
     cairo_text_extents(cr, c.label.c_str(), &e);
-    cairo_rectangle(cr, L + 10 * s, ly - 13 * s, e.x_advance + 70 * s, 28 * s);
+    cairo_rectangle(cr, lx + 10 * s, ly - 13 * s, e.x_advance + 70 * s, 28 * s);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, c.rgb[0], c.rgb[1], c.rgb[2]);
     cairo_set_line_width(cr, std::max(2.5, c.width) * s);
     const double dash[2] = {10 * s, 6 * s};
     cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0);
-    cairo_move_to(cr, L + 18 * s, ly);
-    cairo_line_to(cr, L + 58 * s, ly);
+    cairo_move_to(cr, lx + 18 * s, ly);
+    cairo_line_to(cr, lx + 58 * s, ly);
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text_at(cr, L + 66 * s, ly, c.label, 0.0, 0.5);
+    text_at(cr, lx + 66 * s, ly, c.label, 0.0, 0.5);
     ly += 30 * s;
   }
   cairo_restore(cr);
@@ -262,6 +343,32 @@ PlotSpec force_plot_spec(const io::Result& r) {
     m.t_half_end_s = s.t_s.empty() ? 0 : s.t_s[b];
     if (u.has("t_H_s")) m.t_half_end_s = m.t_half_begin_s + u.get("t_H_s", 0);
   }
+  return p;
+}
+
+PlotSpec rim_energy_plot_spec(const io::Result& r) {
+  PlotSpec p;
+  p.title = "Stretching energy of the stiffened rim band";
+  p.y_label = "rim energy [kJ]";
+  p.synthetic = r.meta.synthetic;
+  const auto& s = r.series;
+  if (s.rim_energy_J.empty()) return p;
+  Curve c{"membrane (stretching) energy of the rim band", s.t_s, s.rim_energy_J, {0.0, 0.447, 0.698}, 3.0, false};
+  p.curves.push_back(c);
+  // The peak: the summary value when the result has one (it is what the report tables show),
+  // at the first output time where the series reaches it; the series maximum otherwise.
+  size_t ip = 0;
+  for (size_t i = 1; i < s.rim_energy_J.size(); ++i)
+    if (s.rim_energy_J[i] > s.rim_energy_J[ip]) ip = i;
+  const double peak = r.summary.get("rim_energy_peak_J", s.rim_energy_J[ip]);
+  for (size_t i = 0; i < s.rim_energy_J.size(); ++i)
+    if (s.rim_energy_J[i] >= peak * (1 - 1e-9)) {
+      ip = i;
+      break;
+    }
+  char b[96];
+  std::snprintf(b, sizeof b, "peak %.4g kJ at t = %.2f s", peak / 1e3, s.t_s[ip]);
+  p.marks.push_back({s.t_s[ip], peak, b});
   return p;
 }
 

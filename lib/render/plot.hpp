@@ -18,6 +18,13 @@ struct Curve {
   double rgb[3] = {0.1, 0.2, 0.6};
   double width = 2.0;  ///< line width in output units (px for PNG, pt for PDF)
   bool dashed = false;
+  bool points = false;  ///< also a dot at every data point
+};
+
+/// A labelled point (e.g. the peak of a series), drawn as a dot with its text.
+struct Mark {
+  double x = 0, y = 0;  ///< SI, like the curves
+  std::string label;
 };
 
 /// The characteristic values of SPEC Sec. 3 to mark on a force plot (SI).
@@ -35,6 +42,10 @@ struct PlotSpec {
   double y_unit = 1e3;
   std::vector<Curve> curves;
   ForceMarkers markers;
+  std::vector<Mark> marks;
+  /// Logarithmic axes (decades; non-positive values are left out). A linear y axis starts at 0.
+  bool log_x = false, log_y = false;
+  bool legend_right = false;  ///< legend in the top right corner (default top left)
   bool synthetic = false;  ///< draws a "SYNTHETIC DATA" watermark
 };
 
@@ -48,6 +59,9 @@ void write_plot_png(const std::string& path, const PlotSpec& p, int w_px = 1600,
 /// force (dashed) and the F_P, F_S, t_S, t_H markers from the summary scalars
 /// (peak_force_N, stationary_force_N, first_contact_s, t_S_s) and the smoothed series.
 PlotSpec force_plot_spec(const io::Result& r);
+/// Rim energy of one result (SPEC Sec. 3): stretching energy of the stiffened top band against
+/// time (series rim_energy_J) with its peak (rim_energy_peak_J, else the series maximum) marked.
+PlotSpec rim_energy_plot_spec(const io::Result& r);
 /// Smoothed axial force of several results on one plot (raw force where no smoothed series).
 PlotSpec compare_plot_spec(const std::vector<const io::Result*>& results, const std::vector<std::string>& labels);
 

@@ -421,6 +421,11 @@ size_t peak_barrier_snapshot(const io::Result& r) {
   return best;
 }
 
+bool has_rim_energy(const io::Result& r) {
+  const auto& e = r.series.rim_energy_J;
+  return std::any_of(e.begin(), e.end(), [](double x) { return x > 0; });
+}
+
 std::vector<ImageInfo> planned_images(const io::Result& r) {
   std::vector<ImageInfo> v;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -428,6 +433,11 @@ std::vector<ImageInfo> planned_images(const io::Result& r) {
     v.push_back({"force_time.png",
                  "Grain force on the barrier against time, with the peak F_P, the stationary force F_S, the peak "
                  "delay t_S and the burst duration t_H marked.",
+                 nan});
+  if (has_rim_energy(r))
+    v.push_back({"rim_energy.png",
+                 "Stretching (membrane) energy of the stiffened rim band against time, with its peak marked "
+                 "(SPEC Sec. 3 rim energy).",
                  nan});
   if (!r.barrier_snapshots.empty()) {
     const double t = r.barrier_snapshots[peak_barrier_snapshot(r)].t_s;
@@ -445,8 +455,9 @@ std::vector<ImageInfo> render_plots(const io::Result& r, const std::string& dir,
   std::filesystem::create_directories(dir);
   std::vector<ImageInfo> out;
   for (const auto& im : planned_images(r))
-    if (im.file == "force_time.png") {
-      write_plot_png(dir + "/" + im.file, force_plot_spec(r), o.plot_width_px, o.plot_height_px);
+    if (im.file == "force_time.png" || im.file == "rim_energy.png") {
+      write_plot_png(dir + "/" + im.file, im.file == "force_time.png" ? force_plot_spec(r) : rim_energy_plot_spec(r),
+                     o.plot_width_px, o.plot_height_px);
       out.push_back(im);
     }
   return out;

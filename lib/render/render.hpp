@@ -4,6 +4,8 @@
 //   flow_before.png, flow_during.png, flow_after.png   grains (spheres coloured by speed),
 //                        fluid surface, channel and deformed barrier at three instants
 //   force_time.png       force-time plot with F_P, F_S, t_S, t_H marked (cairo, plot.hpp)
+//   rim_energy.png       rim-band stretching energy against time with its peak (cairo; only when
+//                        the series holds energy: a rigid barrier or no contact has none)
 // White background, DejaVu fonts, sizes for an A4 page (1600 x 1000 px at 200 dpi = 203 mm).
 // VTK renders through X: render_result opens a DisplayGuard (private Xvfb when DISPLAY is unset).
 #pragma once
@@ -37,8 +39,11 @@ std::vector<ImageInfo> planned_images(const io::Result& r);
 /// Throws std::runtime_error when no display can be had (see DisplayGuard) or a write fails.
 std::vector<ImageInfo> render_result(const io::Result& r, const std::string& images_dir, const RenderOptions& o = {});
 
-/// Only the cairo plots (force_time.png); needs no display.
+/// Only the cairo plots (force_time.png, rim_energy.png); needs no display.
 std::vector<ImageInfo> render_plots(const io::Result& r, const std::string& images_dir, const RenderOptions& o = {});
+
+/// True when the rim-energy series holds a positive value (rim_energy.png is planned then).
+bool has_rim_energy(const io::Result& r);
 
 /// Index of the barrier snapshot with the largest total stretching energy in the rim band
 /// (whole barrier when no rim flags); 0 when there is none.

@@ -226,8 +226,8 @@ ReportModel build_model(const io::Result& r, const std::string& dir) {
 
   const std::string img = dir + "/images/";
   for (const auto& im : render::planned_images(r)) {
-    if (im.file == "force_time.png") {
-      m.plots.push_back(render::force_plot_spec(r));
+    if (im.file == "force_time.png" || im.file == "rim_energy.png") {
+      m.plots.push_back(im.file == "force_time.png" ? render::force_plot_spec(r) : render::rim_energy_plot_spec(r));
       m.figures.push_back({"images/" + im.file, im.caption, int(m.plots.size()) - 1});
     } else if (std::filesystem::exists(img + im.file)) {
       m.figures.push_back({"images/" + im.file, im.caption, -1});

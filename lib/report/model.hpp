@@ -46,8 +46,8 @@ struct ReportModel {
 };
 
 /// Builds the design report of one result. `result_dir` is searched for images/ (planned by
-/// render::planned_images); missing images are left out, except the force plot, which the PDF
-/// always draws and write_report always writes as a PNG for the HTML.
+/// render::planned_images); missing images are left out, except the force and rim-energy plots,
+/// which the PDF always draws and write_report always writes as PNGs for the HTML.
 ReportModel build_model(const io::Result& r, const std::string& result_dir);
 
 /// Ranked comparison of several results (`compare ID ID...`): a table of the key figures with

@@ -47,7 +47,11 @@ std::vector<std::string> write_report(const std::string& dir, const io::Result& 
                                       const std::string& template_dir) {
   check_formats(formats);
   std::filesystem::create_directories(dir + "/images");
-  if (!r.series.t_s.empty() && !std::filesystem::exists(dir + "/images/force_time.png")) render::render_plots(r, dir + "/images");
+  bool missing = false;  // the cairo plots are always in the report: make them when absent
+  for (const auto& im : render::planned_images(r))
+    if ((im.file == "force_time.png" || im.file == "rim_energy.png") && !std::filesystem::exists(dir + "/images/" + im.file))
+      missing = true;
+  if (missing) render::render_plots(r, dir + "/images");
   const ReportModel m = build_model(r, dir);
   auto out = write_formats(dir, "report", m, formats, template_dir);
   log::info("report: wrote ", out.size(), " file(s) to ", dir, m.synthetic ? " (SYNTHETIC DATA)" : "");

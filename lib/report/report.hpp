@@ -22,9 +22,9 @@ int write_pdf(const ReportModel& m, const std::string& result_dir, const std::st
 /// Default template folder: <compiled source dir>/templates.
 std::string default_template_dir();
 
-/// Writes report.<fmt> for every fmt in `formats` ("pdf", "html") into `dir`, and the force
-/// plot images/force_time.png when it is missing (no display needed). Throws bd::InputError
-/// for an unknown format. Returns the paths written.
+/// Writes report.<fmt> for every fmt in `formats` ("pdf", "html") into `dir`, and the plots
+/// images/force_time.png and images/rim_energy.png (when planned) when they are missing (no
+/// display needed). Throws bd::InputError for an unknown format. Returns the paths written.
 std::vector<std::string> write_report(const std::string& dir, const io::Result& r, const std::vector<std::string>& formats,
                                       const std::string& template_dir = default_template_dir());
 

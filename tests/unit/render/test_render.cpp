@@ -79,14 +79,66 @@ TEST(RenderPlot, ForcePlotIsNotBlankAndNeedsNoDisplay) {
   const io::Result r = io::make_synthetic({.n_grains = 20, .node_spacing_m = 0.5, .n_times = 400});
   const std::string d = tmpdir("plot");
   const auto out = render::render_plots(r, d);
-  ASSERT_EQ(out.size(), 1u);
-  const PixelStats s = stats(d + "/force_time.png");
+  ASSERT_EQ(out.size(), 2u);  // force_time.png and rim_energy.png
+  for (const char* f : {"force_time.png", "rim_energy.png"}) {
+    SCOPED_TRACE(f);
+    const PixelStats s = stats(d + "/" + f);
+    EXPECT_EQ(s.w, 1600);
+    EXPECT_EQ(s.h, 950);
+    EXPECT_GT(s.non_white, 0.03);
+    EXPECT_LT(s.non_white, 0.6);
+    EXPECT_GT(s.lum_std, 15.0);
+    EXPECT_GT(s.saturated, 0.005);
+  }
+  fs::remove_all(d);
+}
+
+// Rim energy (SPEC Sec. 3): the peak mark sits on the series maximum, which the synthetic
+// result makes equal to rim_energy_peak_J; a result without rim energy plans no rim plot.
+TEST(RenderPlot, RimEnergyPlotMarksThePeak) {
+  io::Result r = io::make_synthetic({.n_grains = 20, .node_spacing_m = 0.5, .n_times = 300});
+  const auto p = render::rim_energy_plot_spec(r);
+  ASSERT_EQ(p.curves.size(), 1u);
+  ASSERT_EQ(p.marks.size(), 1u);
+  const auto& e = r.series.rim_energy_J;
+  const size_t ip = size_t(std::max_element(e.begin(), e.end()) - e.begin());
+  EXPECT_NEAR(p.marks[0].y, r.summary.get("rim_energy_peak_J", -1), 1e-9 * p.marks[0].y);
+  EXPECT_NEAR(p.marks[0].y, e[ip], 1e-9 * e[ip]);
+  EXPECT_EQ(p.marks[0].x, r.series.t_s[ip]);
+  std::fill(r.series.rim_energy_J.begin(), r.series.rim_energy_J.end(), 0.0);  // a rigid barrier
+  for (const auto& im : render::planned_images(r)) EXPECT_NE(im.file, "rim_energy.png");
+}
+
+// Log-log plot (the convergence study's error against cost): decades, points, not blank.
+TEST(RenderPlot, LogLogPlotIsNotBlank) {
+  render::PlotSpec p;
+  p.title = "error against cost";
+  p.y_unit = 1;
+  p.log_x = p.log_y = true;
+  render::Curve c;
+  c.label = "F_P";
+  c.x = {1.5, 6.0, 24.0};
+  c.y = {0.2, 0.05, 0.0125};
+  c.points = true;
+  p.curves.push_back(c);
+  c.label = "with a zero";  // a non-positive value is left out, not drawn at -infinity
+  c.y = {0.3, 0.0, 0.01};
+  p.curves.push_back(c);
+  const std::string d = tmpdir("loglog");
+  render::write_plot_png(d + "/p.png", p);
+  render::PlotSpec frame = p;  // the same axes without data
+  frame.curves.clear();
+  frame.log_x = frame.log_y = true;
+  render::write_plot_png(d + "/frame.png", frame);
+  const PixelStats s = stats(d + "/p.png"), f = stats(d + "/frame.png");
   EXPECT_EQ(s.w, 1600);
-  EXPECT_EQ(s.h, 950);
-  EXPECT_GT(s.non_white, 0.03);
-  EXPECT_LT(s.non_white, 0.6);
+  // A sparse line plot covers little of the page. The two curves span about 1000 px each at
+  // width 2 (5 px at scale 1 with the dots): they must add at least 1500 coloured pixels, i.e. one
+  // 2 px line over 750 px, beyond the empty frame (a blank or axes-only image adds none).
+  const double px = double(s.w) * s.h;
+  EXPECT_GT((s.non_white - f.non_white) * px, 1500.0);
+  EXPECT_GT((s.saturated - f.saturated) * px, 1500.0);
   EXPECT_GT(s.lum_std, 15.0);
-  EXPECT_GT(s.saturated, 0.005);
   fs::remove_all(d);
 }
 
@@ -120,16 +172,19 @@ TEST(RenderVtk, ImagesAreNotBlank) {
   }
   EXPECT_EQ(std::getenv("DISPLAY"), nullptr) << "the private Xvfb must be stopped and DISPLAY restored";
   if (!saved.empty()) ::setenv("DISPLAY", saved.c_str(), 1);
-  ASSERT_EQ(out.size(), 5u);
+  ASSERT_EQ(out.size(), 6u);
   for (const auto& im : out) {
     const PixelStats s = stats(d + "/" + im.file);
     SCOPED_TRACE(im.file);
     EXPECT_EQ(s.w, 1600);
-    EXPECT_EQ(s.h, im.file == "force_time.png" ? 950 : 1000);
-    EXPECT_GT(s.non_white, 0.05);
+    EXPECT_EQ(s.h, im.file == "force_time.png" || im.file == "rim_energy.png" ? 950 : 1000);
+    // The one-curve rim-energy plot is held to the line-plot criteria of ForcePlotIsNotBlank;
+    // the renders and the three-curve force plot to the render criteria.
+    const bool line_plot = im.file == "rim_energy.png";
+    EXPECT_GT(s.non_white, line_plot ? 0.03 : 0.05);
     EXPECT_GT(s.lum_std, 15.0);
     EXPECT_GT(s.n_colours, 100u);
-    EXPECT_GT(s.saturated, 0.01);
+    EXPECT_GT(s.saturated, line_plot ? 0.005 : 0.01);
   }
   if (const char* keep = std::getenv("BD_KEEP_TEST_IMAGES")) {
     fs::create_directories(keep);

@@ -57,7 +57,10 @@ TEST(ReportPdfHtml, ExpectedTextPagesAndWellFormedHtml) {
   const auto files = report::write_report(d, r, {"pdf", "html"});
   ASSERT_EQ(files.size(), 2u);
   const report::ReportModel m = report::build_model(r, d);
-  EXPECT_EQ(m.figures.size(), 5u);  // force plot, energy map, three flow snapshots
+  EXPECT_EQ(m.figures.size(), 6u);  // force plot, rim-energy plot, energy map, three flow snapshots
+  ASSERT_GE(m.plots.size(), 2u);    // both plots are drawn as vector graphics in the PDF
+  EXPECT_EQ(m.figures[1].file, "images/rim_energy.png");
+  EXPECT_EQ(m.figures[1].plot, 1);
 
   const std::string txt = run("pdftotext -layout " + d + "/report.pdf -");
   const std::string FP = report::fmt_number(r.summary.get("peak_force_N", 0) / 1e3);
@@ -66,7 +69,7 @@ TEST(ReportPdfHtml, ExpectedTextPagesAndWellFormedHtml) {
                               std::string("alpha_sim"), std::string("Bugnion"), std::string("Kwan & Cheung"),
                               std::string("Utilisation and verdict"), std::string("Eq. 4.2"), std::string("Model limits"),
                               std::string("Solver resolution"), std::string("Conservation"), std::string("Run time"),
-                              std::string("paper-net"), std::string("Figure 5."), FP})
+                              std::string("paper-net"), std::string("Figure 6."), std::string("Stretching energy of the stiffened rim band"), FP})
     EXPECT_NE(txt.find(s), std::string::npos) << "missing in PDF text: " << s;
   const std::string info = run("pdfinfo " + d + "/report.pdf");
   int pages = 0;
@@ -75,7 +78,7 @@ TEST(ReportPdfHtml, ExpectedTextPagesAndWellFormedHtml) {
   pages = std::atoi(info.c_str() + p + 6);
   const int written = report::write_pdf(m, d, d + "/again.pdf");
   EXPECT_EQ(pages, written);
-  EXPECT_GE(pages, 5);   // title+tables (>= 2 pages), figures on their own pages (5 figures, 2-3 per page)
+  EXPECT_GE(pages, 5);   // title+tables (>= 2 pages), figures on their own pages (6 figures, 2-3 per page)
   EXPECT_LE(pages, 12);  // A4 layout, not runaway page breaks
   const std::string a4 = info.substr(info.find("Page size:"), 40);
   EXPECT_NE(a4.find("595.276 x 841.89"), std::string::npos) << a4;
