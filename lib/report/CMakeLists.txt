@@ -7,6 +7,8 @@ add_library(bd_report
   html.cpp
   pdf.cpp
   report.cpp
+  sweep.cpp
+  convergence.cpp
 )
 target_link_libraries(bd_report PUBLIC bd_io bd_render PRIVATE PkgConfig::BD_CAIRO_PDF)
 target_include_directories(bd_report PRIVATE ${BD_MUSTACHE_INCLUDE})
