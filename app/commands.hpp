@@ -14,6 +14,14 @@ void add_schema(CLI::App& app);
 #ifdef BD_SIM_COUPLED
 /// `run SCENE` and `check ID` (cmd_run.cpp).
 void add_run(CLI::App& app);
+#ifdef BD_HAVE_REPORT
+/// `sweep SCENE --vary key=v1,v2 ...` (cmd_sweep.cpp).
+void add_sweep(CLI::App& app);
+/// `compare ID ID...` (cmd_compare.cpp).
+void add_compare(CLI::App& app);
+/// `study convergence SCENE|ID` (cmd_study.cpp).
+void add_study(CLI::App& app);
+#endif
 #endif
 #ifdef BD_HAVE_RENDER
 void add_render(CLI::App& app);

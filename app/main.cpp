@@ -31,6 +31,11 @@ int main(int argc, char** argv) {
   bdapp::add_schema(app);
 #ifdef BD_SIM_COUPLED
   bdapp::add_run(app);
+#ifdef BD_HAVE_REPORT
+  bdapp::add_sweep(app);
+  bdapp::add_compare(app);
+  bdapp::add_study(app);
+#endif
 #endif
 #ifdef BD_HAVE_RENDER
   bdapp::add_render(app);
