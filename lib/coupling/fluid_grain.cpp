@@ -1,6 +1,7 @@
 #include "coupling/fluid_grain.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/log.hpp"
@@ -17,18 +18,10 @@ FluidGrainCoupling::FluidGrainCoupling(lbm::Solver& fluid, FluidGrainParams p, c
   log::info("coupling: fluid-grain immersed boundary for r >= ", p_.drag_radius_cells, " dx = ",
             p_.drag_radius_cells * u.dx_m(), " m (interior viscosity ", mu_in_,
             " Pa s), Schiller-Naumann drag below; buoyancy ", p_.buoyancy ? "added explicitly" : "off");
-  // The drag path is explicit: its force uses the fluid velocity of the previous step. Per step
-  // it removes the fraction G = 3 pi mu d dt / (rho dx^3) of the relative velocity from the
-  // cell, and the one-step lag makes that feedback unstable for G above about 1 (measured:
-  // mu = 50 Pa s on a 0.05 m lattice at dt = 5 ms, G = 1.9, diverges in 64 steps). Stokes
-  // gain at the largest drag-coupled radius:
-  const double r_c = p_.drag_radius_cells * u.dx_m();
-  const double G = 6.0 * M_PI * p_.drag_viscosity_Pa_s * r_c * u.dt_s() /
-                   (u.rho0_kg_m3() * u.dx_m() * u.dx_m() * u.dx_m());
-  if (G > 0.5)
-    log::warn("coupling: drag-law gain 3 pi mu d dt / (rho dx^3) = ", G, " at r = ", r_c,
-              " m (mu = ", p_.drag_viscosity_Pa_s, " Pa s): the lagged drag feedback is unstable "
-              "above about 1; lower dt or drag_radius_cells");
+  // The drag path needs no step limit: prepare() caps the drag coefficient where the fluid step
+  // does not resolve the drag time (an uncapped drag held over the step diverged for
+  // 3 pi mu d dt / (rho dx^3) above about 1: measured, mu = 50 Pa s on a 0.05 m lattice at
+  // dt = 5 ms).
 }
 
 Vec3 FluidGrainCoupling::drag_force(const Vec3& u_rel, double r, double rho, double mu) {
@@ -55,17 +48,65 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     const double r = g.r[gi];
     const double V = 4.0 / 3.0 * M_PI * r * r * r;
     if (r < p_.drag_radius_cells * dx) {
-      const std::int64_t c = fluid_.cell_at(xc);
-      if (c < 0) continue;
-      const double phi = fluid_.fill(c);
-      if (phi <= 0) continue;
-      const Vec3 Fd = phi * drag_force(fluid_.velocity_m_s(c) - g.v[gi], r, fluid_.density_kg_m3(c) > 0 ? fluid_.density_kg_m3(c) : u.rho0_kg_m3(), p_.drag_viscosity_Pa_s);
+      // Unresolved grain: the fluid velocity at the grain centre is the trilinear interpolant of
+      // the 8 surrounding cell centres (solid cells dropped, weights renormalised over fluid
+      // cells), and the reaction is spread back with the same weights, so the exchange is
+      // conservative and its effect on the sampled velocity is known exactly (below).
+      const double gx = (xc.x() - o.x()) / dx, gy = (xc.y() - o.y()) / dx, gz = (xc.z() - o.z()) / dx;
+      const int bi = static_cast<int>(std::floor(gx)), bj = static_cast<int>(std::floor(gy)),
+                bk = static_cast<int>(std::floor(gz));
+      const double ax = gx - bi, ay = gy - bj, az = gz - bk;
+      std::array<std::int64_t, 8> cells;
+      std::array<double, 8> wts;
+      int nk = 0;
+      double w_open = 0, phi = 0, w_fluid = 0;
+      for (int corner = 0; corner < 8; ++corner) {
+        const int di = corner & 1, dj = (corner >> 1) & 1, dk = (corner >> 2) & 1;
+        const int i = bi + di, j = bj + dj, k = bk + dk;
+        if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2]) continue;
+        const double w = (di ? ax : 1 - ax) * (dj ? ay : 1 - ay) * (dk ? az : 1 - az);
+        const std::int64_t c = fluid_.cell(i, j, k);
+        const auto type = fluid_.cell_type(c);
+        if (type == lbm::CellType::solid || type == lbm::CellType::outside) continue;
+        w_open += w;
+        const double f = fluid_.fill(c);
+        phi += w * f;
+        if (type == lbm::CellType::gas || f <= 0) continue;
+        cells[nk] = c, wts[nk] = w, ++nk;
+        w_fluid += w;
+      }
+      if (nk == 0 || w_open <= 0 || w_fluid <= 0) continue;
+      phi /= w_open;  // immersed fraction of the grain
+      Vec3 uf = Vec3::Zero();
+      double rho = 0, sum_w2 = 0;
+      for (int q = 0; q < nk; ++q) {
+        wts[q] /= w_fluid;
+        uf += wts[q] * fluid_.velocity_m_s(cells[q]);
+        rho += wts[q] * fluid_.density_kg_m3(cells[q]);
+        sum_w2 += wts[q] * wts[q];
+      }
+      if (!(rho > 0)) rho = u.rho0_kg_m3();
+      const Vec3 u_rel = uf - g.v[gi];
+      // Drag coefficient beta (F = beta u_rel, Schiller-Naumann). The force is held over the
+      // fluid step, so the pair {grain, sampled fluid} sees the explicit update
+      // u_rel <- u_rel (1 - beta dt / m_red), m_red = m_g m_f / (m_g + m_f), m_f = rho V_cell /
+      // sum w^2 the fluid mass the spread force moves the sampled velocity with; it overshoots for
+      // beta dt > m_red and diverges above 2 m_red. beta is therefore capped at m_red / dt (the
+      // force that removes the relative velocity in one step): exact drag wherever the step
+      // resolves the drag time m_red / beta, the grain locked to the fluid where it does not.
+      const double speed = u_rel.norm();
+      const double beta = phi * drag_force(Vec3(speed, 0, 0), r, rho, p_.drag_viscosity_Pa_s).x() / std::max(speed, 1e-300);
+      const double m_g = g.m[gi], m_f = rho * V_cell / sum_w2;
+      const double m_red = m_g * m_f / (m_g + m_f);
+      const double beta_cap = m_red / u.dt_s();
+      if (beta > beta_cap) ++counts_.n_drag_capped;
+      const Vec3 Fd = std::min(beta, beta_cap) * u_rel;
       F_fixed_[gi] += Fd;
-      pending_.push_back({c, -Fd / V_cell, false});  // force density on the fluid in that cell
+      for (int q = 0; q < nk; ++q) pending_.push_back({cells[q], -wts[q] * Fd / V_cell, false});
       counts_.force_on_fluid_N -= Fd;
       if (p_.buoyancy) F_fixed_[gi] -= u.rho0_kg_m3() * V * phi * g_;
       ++counts_.n_drag;
-      ++counts_.n_cells;
+      counts_.n_cells += nk;
       continue;
     }
     // Resolved: cells whose centre lies inside the sphere.

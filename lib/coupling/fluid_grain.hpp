@@ -11,8 +11,9 @@
 //
 // Small grains (radius below drag_radius_cells * dx): the interior holds too few cells for the
 // exchange to work, so a drag law replaces it: the Schiller-Naumann drag of a sphere on the
-// relative velocity to the fluid cell at the grain centre, the opposite force spread over that
-// cell.
+// relative velocity to the fluid at the grain centre (trilinear interpolant of the 8 surrounding
+// cell centres), the opposite force spread over the same cells with the same weights; the drag
+// coefficient is capped where the fluid step does not resolve the drag time (prepare()).
 //
 // Both: the interior-fluid model carries the weight of the displaced fluid itself, so buoyancy
 // -rho_f V_sub g is added explicitly, V_sub the grain volume times the mean fill level of the
@@ -44,6 +45,7 @@ struct FluidGrainTotals {
   Vec3 force_on_grains_N = Vec3::Zero();  ///< sum over grains (exchange + buoyancy)
   Vec3 force_on_fluid_N = Vec3::Zero();   ///< sum over cells (exchange only: -exchange on grains)
   int n_resolved = 0, n_drag = 0;         ///< grains coupled each way this call (wet only)
+  int n_drag_capped = 0;                  ///< drag grains whose drag time the step does not resolve
   int n_cells = 0;                        ///< cells forced
 };
 

@@ -116,9 +116,8 @@ TEST(FluidGrain, BuoyancyOfGrainAtRest) {
 
 // Same statics for a drag-coupled grain (r = 1 dx < drag_radius_cells dx): for fluid at rest the
 // lagged drag feedback adds nothing and the force is the explicit buoyancy (VERIFICATION.md:
-// rho_f V g, 1 %). The cell holding the grain is fully liquid, so V_sub = V. The drag uses the
-// fluid's viscosity (1 Pa s; the default 50 Pa s is the plastic viscosity of a slurry and gives
-// the lagged drag feedback a gain of 1.9 per step here, which diverges, see fluid_grain.cpp).
+// rho_f V g, 1 %). The cells around the grain are fully liquid, so V_sub = V. The drag uses the
+// fluid's viscosity (1 Pa s; the default 50 Pa s is the plastic viscosity of a slurry).
 TEST(FluidGrain, BuoyancyOfDragCoupledGrainAtRest) {
   const int n = 20;
   const double dx = 0.05, g = 9.81;
@@ -144,4 +143,66 @@ TEST(FluidGrain, BuoyancyOfDragCoupledGrainAtRest) {
   EXPECT_NEAR(F[0].z(), B, 0.01 * B);
   EXPECT_NEAR(F[0].x(), 0.0, 0.01 * B);
   EXPECT_NEAR(F[0].y(), 0.0, 0.01 * B);
+}
+
+// Settling of a drag-coupled grain of radius r_over_dx * dx in a closed box of Newtonian fluid
+// at rest. Returns the mean settling speed over the last part of the fall divided by the terminal
+// velocity of the Schiller-Naumann law, where drag balances the submerged weight:
+// 3 pi mu d (1 + 0.15 Re^0.687) v = (rho_g - rho_f) V g.
+double settling_ratio(double r_over_dx, double* Re_out) {
+  const int n = 24;
+  const double dx = 0.05, g = 9.81, mu = 10.0, rho_f = 1000.0, rho_g = 2500.0;
+  auto cfg = box_config(n, dx, false, Vec3(0, 0, -g));
+  cfg.rheology.mu_Pa_s = mu;
+  lbm::Solver fluid(cfg);
+  dem::Material m;
+  m.density_kg_m3 = rho_g;
+  dem::Config dc;
+  dc.threads = 1;
+  dc.gravity_m_s2 = Vec3(0, 0, -g);
+  dem::System grains(dc, {m});
+  const double r = r_over_dx * dx;
+  grains.add_grain(Vec3(0.6, 0.6, 1.0), r);
+  grains.initialise();
+  coupling::FluidGrainParams p;
+  p.drag_viscosity_Pa_s = mu;
+  coupling::FluidGrainCoupling cpl(fluid, p, Vec3(0, 0, -g));
+  const double d = 2 * r, V = 4.0 / 3.0 * M_PI * r * r * r, W = (rho_g - rho_f) * V * g;
+  double v = W / (3 * M_PI * mu * d);
+  for (int it = 0; it < 100; ++it) v = W / (3 * M_PI * mu * d * (1 + 0.15 * std::pow(rho_f * v * d / mu, 0.687)));
+  *Re_out = rho_f * v * d / mu;
+  std::vector<Vec3> F, T;
+  auto& G = grains.grains();
+  const double dt = fluid.dt_s();
+  const int sub = 10;
+  double vz_sum = 0;
+  int n_avg = 0;
+  for (int s = 0; G.x[0].z() > 0.35 && s < 20000; ++s) {
+    cpl.prepare(G);
+    fluid.step();
+    const auto tot = cpl.collect(G, F, T);
+    EXPECT_EQ(tot.n_drag, 1);
+    for (int k = 0; k < sub; ++k) {
+      grains.clear_external();
+      G.f_ext[0] = F[0], G.t_ext[0] = T[0];
+      grains.step(dt / sub);
+    }
+    if (G.x[0].z() < 0.6) vz_sum += -G.v[0].z(), ++n_avg;
+  }
+  return n_avg > 10 ? vz_sum / n_avg / v : 0.0;
+}
+
+// Reference: the Schiller-Naumann terminal velocity (Schiller & Naumann 1933; the law the
+// coupling implements). Known model error: the relative velocity is taken to the fluid
+// interpolated at the grain centre, which includes the grain's own wake (the spread reaction drags
+// the surrounding fluid along), so the grain settles faster than the law. Measured
+// (docs/coupling.md "Drag path"): +17 % at r = 0.25 dx, +31 % at 0.5 dx, +44 % at 1 dx. Check at
+// r = 0.5 dx: between the law and +35 % (the measured self-induced excess plus 4 points); a
+// drag that is too weak, too strong, or unstable fails.
+TEST(FluidGrain, DragCoupledGrainSettlesNearSchillerNaumannVelocity) {
+  double Re = 0;
+  const double q = settling_ratio(0.5, &Re);
+  std::printf("r = 0.5 dx: settling speed / Schiller-Naumann terminal velocity = %.4f (Re %.3f)\n", q, Re);
+  EXPECT_GT(q, 1.0);
+  EXPECT_LT(q, 1.35);
 }
