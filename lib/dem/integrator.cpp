@@ -48,7 +48,8 @@ void System::gear_step(double dt) {
     double worst = 0.0;
     long bad = -1;
     // predictor: Taylor expansion of every stored derivative, as flat double loops over the
-    // 3n components (vectorises; removed grains have all derivatives zero and stay put)
+    // 3n components (removed grains have all derivatives zero and stay put). `simd`: without it
+    // GCC 12 does not vectorise this loop inside the outlined parallel region.
     const long n3 = 3 * n;
     double* __restrict X = g.x.data()->data();
     double* __restrict V = g.v.data()->data();
@@ -60,7 +61,7 @@ void System::gear_step(double dt) {
     double* __restrict AL = g.wd.data()->data();
     double* __restrict B2 = g.w2.data()->data();
     const double* __restrict B3 = g.w3.data()->data();
-#pragma omp for schedule(static) nowait
+#pragma omp for simd schedule(static) nowait
     for (long k = 0; k < n3; ++k) {
       const double a = A[k], b = B[k], c = C[k], d = D[k];
       X[k] += h * V[k] + h2 * a + h3 * b + h4 * c + h5 * d;
