@@ -78,6 +78,14 @@ struct FluidConfig {
   double u_lattice_max = 0.1;       ///< largest lattice speed allowed (Mach = u / c_s)
   double dt_s = 0.0;                ///< > 0: use this dt instead of deriving it (checked)
   double tau_max = 1.0;             ///< dt is lowered until the base tau is at most this
+  /// Smagorinsky subgrid model (Smagorinsky 1963; LBM form Hou et al. 1996): eddy viscosity
+  /// (C_s dx)^2 |S| added to the rheology's, from the local non-equilibrium stress. < 0: auto,
+  /// C_s = 0.1 for free-surface runs whose base tau - 1/2 is below 0.01 (there the bare scheme
+  /// diverged in the standard case, docs/lbm.md), off otherwise; 0: off; > 0: this C_s.
+  double smagorinsky_cs = -1.0;
+  /// |u| (lattice) above which the run stops with a NumericalError naming the cell (Mach watch,
+  /// checked with the density every 64 steps). The equilibrium is wrong far above Ma ~ 0.3.
+  double u_lattice_abort = 0.4;
   std::string precision = "float";  ///< "float" (shifted by rest weights) or "double"
   bool free_surface = false;        ///< mass-tracking free surface (Koerner et al. 2005)
   /// Fill-level band for cell conversion: filled at m > (1+k) rho, emptied at m < -k rho.

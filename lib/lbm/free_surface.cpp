@@ -7,7 +7,8 @@
 //     cells become interface cells keeping their mass m = rho;
 //  3. the excess mass (m - rho of filled, m of emptied cells) goes in equal parts to the
 //     neighbouring interface cells, or to a pool spread over all interface cells next step;
-//  4. with an open x+ face, fluid in the last layer leaves the domain and is counted.
+// The open x+ face is a zero-gradient outflow handled in stream-collide (stream.cpp), which
+// counts the mass crossing it.
 // The pass over the candidate cells is serial (few cells); the scans are parallel.
 #include <algorithm>
 
@@ -18,6 +19,11 @@
 namespace bd::lbm {
 
 using namespace d3q19;
+
+namespace {
+// Fill level below which an interface cell without liquid neighbours is emptied.
+constexpr double kDryFill = 0.1;
+}  // namespace
 
 template <class T>
 void Lattice<T>::free_surface_update() {
@@ -46,14 +52,19 @@ void Lattice<T>::free_surface_update() {
             if (flags_[c] != kInterface) continue;
             th_iface_[tid].push_back(c);
             const double rho = rho_of(d, c);
-            bool gas_nb = false, fluid_nb = false;
+            bool gas_nb = false, fluid_nb = false, liquid_nb = false;
             for (int q = 1; q < Q; ++q) {
               const int t = flags_[c + off_[q]] & kTypeMask;
               gas_nb |= t == kGas;
               fluid_nb |= t == kLiquid || t == kInterface;
+              liquid_nb |= t == kLiquid;
             }
+            // Nearly empty cells without a liquid neighbour (films, sheets, spray) empty: left
+            // alone they keep a full cell's momentum and accelerate under gravity in place.
             if (mass_[c] > (1.0 + kappa_) * rho || !gas_nb) th_fill_[tid].push_back(c);
-            else if (mass_[c] < -kappa_ * rho || !fluid_nb) th_empty_[tid].push_back(c);
+            else if (mass_[c] < -kappa_ * rho || !fluid_nb ||
+                     (!liquid_nb && mass_[c] < kDryFill * rho))
+              th_empty_[tid].push_back(c);
           }
     }
   }
@@ -158,26 +169,6 @@ void Lattice<T>::free_surface_update() {
       if (flags_[c] & kToGas) flags_[c] = kGas;
   }
   for (std::int64_t m : new_iface_) flags_[m] = kInterface;
-  // 4. Outflow: fluid in the last x layer leaves the domain.
-  if (outlet_xmax_) {
-    const int i = nx_ - 1;
-    for (int k = 0; k < nz_; ++k)
-      for (int j = 0; j < ny_; ++j) {
-        const std::int64_t c = index(i, j, k);
-        const std::uint8_t f = flags_[c];
-        if (f != kLiquid && f != kInterface) continue;
-        mass_out_ += f == kLiquid ? rho_of(d, c) : mass_[c];
-        mass_[c] = 0.0;
-        flags_[c] = kGas;
-        for (int q = 1; q < Q; ++q) {
-          const std::int64_t m = nbr(c, q);
-          if (flags_[m] == kLiquid) {
-            flags_[m] = kInterface;
-            mass_[m] = rho_of(d, m);
-          }
-        }
-      }
-  }
   // Pool: spread equally over the interface cells that still are interface cells.
   if (pool_ != 0.0) {
     std::int64_t cnt = 0;
@@ -222,12 +213,13 @@ void Lattice<T>::free_surface_update() {
           } else if (f == kInterface) {
             any = true;
             phi_[c] = T(mass_[c] / rho_of(d, c));
+            nbcls_[c] = classify(c);
           } else {
             phi_[c] = T(0);
           }
         }
     brick_active_[b] = any;
-    brick_fast_[b] = any && all && force_.empty() && tau_ovr_.empty() && !(outlet_xmax_ && i1 == nx_);
+    brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
   }
   active_.clear();
   for (int b = 0; b < nb; ++b)

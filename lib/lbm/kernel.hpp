@@ -24,6 +24,7 @@ struct CollisionParams {
   T sigma_y = 0;     ///< yield stress, lattice units
   T tau_max = 1;     ///< cap / plug tau (Bingham)
   T magic = T(3) / T(16);
+  T smag = 0;      ///< 36 C_s^2 of the Smagorinsky model (0 = off), see collide_row
 };
 
 /// Outputs of one cell collision (lattice units): density and velocity u = (j + F/2)/rho.
@@ -219,7 +220,7 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       neq[q][v] = f[q][v] - feq;
     }
   }
-  if (p.kind == RheoKind::newtonian) {
+  if (p.kind == RheoKind::newtonian && p.smag == T(0)) {
     for (int v = 0; v < V; ++v) wp[v] = p.omega_base;
   } else {
 #pragma omp simd
@@ -245,15 +246,22 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       yy -= tr;
       zz -= tr;
       const T P = std::sqrt(T(0.5) * (xx * xx + yy * yy + zz * zz) + xy * xy + xz * xz + yz * yz);
-      if (p.kind == RheoKind::bingham_capped) {
+      T tau0;
+      if (p.kind == RheoKind::newtonian) {
+        tau0 = T(1) / p.omega_base;
+      } else if (p.kind == RheoKind::bingham_capped) {
         const T told = tau_state ? tau_state[v] : p.tau_max;
         T tau = P > T(0) ? p.tau_pl + p.sigma_y * told / P : p.tau_max;
-        tau = tau < p.tau_max ? tau : p.tau_max;
-        if (tau_state) tau_state[v] = tau;
-        wp[v] = T(1) / tau;
+        tau0 = tau < p.tau_max ? tau : p.tau_max;
       } else {
-        wp[v] = P > p.sigma_y ? (P - p.sigma_y) / (p.tau_pl * P) : T(1) / p.tau_max;
+        tau0 = P > p.sigma_y ? p.tau_pl * P / (P - p.sigma_y) : p.tau_max;
       }
+      // Smagorinsky: tau = tau0 + 3 C_s^2 gamma_dot with gamma_dot = P / (rho c_s^2 tau) of the
+      // total tau, i.e. tau^2 - tau0 tau - 9 C_s^2 P / rho = 0 (Hou et al. 1996, Eq. 15 form).
+      const T tau =
+          p.smag > T(0) ? T(0.5) * (tau0 + std::sqrt(tau0 * tau0 + p.smag * P / rho[v])) : tau0;
+      if (p.kind == RheoKind::bingham_capped && tau_state) tau_state[v] = tau;
+      wp[v] = T(1) / tau;
     }
   }
   if (tov)

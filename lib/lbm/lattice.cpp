@@ -48,6 +48,15 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   cp_.tau_pl = T(conv.tau());
   cp_.sigma_y = T(conv.stress_to_lu(r.sigma_y_Pa));
   cp_.tau_max = T(0.5 + r.cap * (conv.tau() - 0.5));
+  double cs = cfg.smagorinsky_cs;
+  if (cs < 0) cs = free_surface_ && conv.tau() - 0.5 < 0.01 ? 0.1 : 0.0;
+  cp_.smag = T(36.0 * cs * cs);
+  u_abort_ = cfg.u_lattice_abort;
+  if (cs > 0)
+    log::info("lbm: Smagorinsky subgrid viscosity C_s = ", cs,
+              cfg.smagorinsky_cs < 0 ? log::cat(" (auto: free surface, tau - 1/2 = ", conv.tau() - 0.5,
+                                                " < 0.01)")
+                                     : std::string(" (given)"));
   const Vec3 g_lu = conv.acceleration_to_lu(cfg.gravity_m_s2);
   gx_ = T(g_lu.x());
   gy_ = T(g_lu.y());
@@ -71,6 +80,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   if (free_surface_) {
     mass_.assign(n_, 0.0);
     phi_.assign(n_, T(0));
+    nbcls_.assign(n_, 0);
   }
   if (cp_.kind == RheoKind::bingham_capped) tau_state_.assign(n_, cp_.tau_max);
   int nt = omp_get_max_threads();
@@ -140,7 +150,11 @@ void Lattice<T>::build_flags(const FluidConfig& cfg, const Converter& conv) {
                                                              : std::uint8_t(kSolid);
               break;
             case Face::free_slip: flags_[c] = kSlip; break;
-            case Face::open: flags_[c] = free_surface_ ? kGas : kOpen; break;
+            // Free surface: atmosphere beyond open faces, except the x+ outlet, which is a
+            // zero-gradient outflow like open faces without free surface.
+            case Face::open:
+              flags_[c] = free_surface_ && face != 1 ? std::uint8_t(kGas) : std::uint8_t(kOpen);
+              break;
             default: break;
           }
           continue;
@@ -242,6 +256,23 @@ void Lattice<T>::init_fluid(const FluidConfig& cfg, const Converter& conv) {
             break;
           }
       }
+  for (int k = 0; k < nz_; ++k)
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i) {
+        const std::int64_t c = index(i, j, k);
+        if (flags_[c] == kInterface) nbcls_[c] = classify(c);
+      }
+}
+
+template <class T>
+std::uint8_t Lattice<T>::classify(std::int64_t c) const {
+  bool liquid_nb = false, gas_nb = false;
+  for (int q = 1; q < Q; ++q) {
+    const int t = flags_[c + off_[q]] & kTypeMask;
+    liquid_nb |= t == kLiquid;
+    gas_nb |= t == kGas;
+  }
+  return !liquid_nb ? 1 : !gas_nb ? 2 : 0;
 }
 
 template <class T>
@@ -259,7 +290,10 @@ template <class T>
 void Lattice<T>::fill_ghost_state() {
   for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
     flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
-    if (free_surface_) phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
+    if (free_surface_) {
+      phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
+      nbcls_[ghost_dst_[p]] = nbcls_[ghost_src_[p]];
+    }
   }
 }
 
@@ -268,7 +302,6 @@ void Lattice<T>::refresh_bricks() {
   const int nb = nbx_ * nby_ * nbz_;
   brick_active_.assign(nb, 0);
   brick_fast_.assign(nb, 0);
-  const bool extra = !force_.empty() || !tau_ovr_.empty();
 #pragma omp parallel for schedule(dynamic, 4) if (nb >= 256)
   for (int b = 0; b < nb; ++b) {
     const int bi = b % nbx_, bj = (b / nbx_) % nby_, bk = b / (nbx_ * nby_);
@@ -284,7 +317,7 @@ void Lattice<T>::refresh_bricks() {
           if (f != kLiquid) all = false;
         }
     brick_active_[b] = any;
-    brick_fast_[b] = any && all && !extra && !(outlet_xmax_ && i1 == nx_);
+    brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
   }
   active_.clear();
   for (int b = 0; b < nb; ++b)
@@ -379,7 +412,7 @@ int Lattice<T>::count_gas_liquid_contacts() const {
 template <class T>
 double Lattice<T>::bytes_per_cell() const {
   double b = 2.0 * Q * sizeof(T) + 1.0;  // two population copies + flags
-  if (!mass_.empty()) b += sizeof(double) + sizeof(T);
+  if (!mass_.empty()) b += sizeof(double) + sizeof(T) + 1;  // mass, fill, neighbourhood class
   if (!tau_state_.empty()) b += sizeof(T);
   if (!force_.empty()) b += 3 * sizeof(T);
   if (!tau_ovr_.empty()) b += sizeof(T);
@@ -482,9 +515,19 @@ void Lattice<T>::check_finite(double t_s) const {
           const std::int64_t c = index(i, j, k);
           if (!fluidish(flags_[c])) continue;
           const double r = rho_of(src_, c);
+          const char* kind = flags_[c] == kInterface ? "interface" : "liquid";
           if (!std::isfinite(r) || r <= 0.0)
-            throw NumericalError("lbm", log::cat("density ", r, " at cell (", i, ", ", j, ", ", k,
-                                                 ") at t = ", t_s, " s"));
+            throw NumericalError("lbm", log::cat("density ", r, " at ", kind, " cell (", i, ", ",
+                                                 j, ", ", k, ") at t = ", t_s, " s"));
+          const double u = u_lu(c).norm();
+          if (!(u <= u_abort_))
+            throw NumericalError(
+                "lbm", log::cat("lattice speed |u| = ", u, " above the limit ", u_abort_,
+                                " (Mach ", u / std::sqrt(cs2), ") at ", kind, " cell (", i, ", ", j,
+                                ", ", k, "), density ", r, ", fill ", fill(c),
+                                tau_state_.empty() ? std::string()
+                                                   : log::cat(", tau ", double(tau_state_[c])),
+                                " at t = ", t_s, " s; lower dt (larger u_max_expected) or refine"));
         }
   }
 }

@@ -26,7 +26,7 @@ enum CellFlag : std::uint8_t {
   kLiquid = 2,
   kSolid = 3,      ///< no-slip halfway bounce-back
   kSlip = 4,       ///< free-slip (specular) wall
-  kOpen = 5,       ///< open boundary without free surface: zero-gradient populations
+  kOpen = 5,       ///< open boundary: zero-gradient populations, mass leaving counted (x+ outlet)
   kMoving0 = 8,    ///< moving wall of face k is kMoving0 + k (k = 0..5)
   kTypeMask = 0x0f,
   kToFluid = 0x10,
@@ -117,7 +117,7 @@ class Lattice final : public LatticeBase {
   void fill_ghost_state();                    // lattice.cpp
   void stream_collide();                      // stream.cpp
   void collide_brick_fast(int b);             // stream.cpp
-  void collide_brick_general(int b);          // stream.cpp
+  double collide_brick_general(int b);        // stream.cpp; returns the mass it let out
   void free_surface_update();                 // free_surface.cpp
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
   void coords(std::int64_t c, int& i, int& j, int& k) const;
@@ -138,6 +138,10 @@ class Lattice final : public LatticeBase {
   std::vector<std::uint8_t> flags_;
   std::vector<double> mass_;   // interface mass (free surface)
   std::vector<T> phi_;         // fill level of the previous step (free surface)
+  // Neighbourhood class of interface cells for the mass exchange (Thuerey 2007, Table 4.1):
+  // 0 standard, 1 no liquid neighbour, 2 no gas neighbour. Set with the fill levels.
+  std::vector<std::uint8_t> nbcls_;
+  std::uint8_t classify(std::int64_t c) const;
   std::vector<T> tau_state_;   // bingham_capped node memory
   std::vector<T> force_;       // external force per cell, 3 per cell (optional)
   std::vector<T> tau_ovr_;     // tau override (optional), 0 = none
@@ -159,6 +163,7 @@ class Lattice final : public LatticeBase {
   bool free_surface_;
   bool outlet_xmax_ = false;
   double kappa_;
+  double u_abort_ = 0.4;  // Mach watch (check_finite)
   double mass_out_ = 0.0;
   double pool_ = 0.0;
   // conversion scratch (reserved once; cleared each step, no per-step allocation after warm-up)

@@ -20,13 +20,15 @@ using namespace d3q19;
 template <class T>
 void Lattice<T>::stream_collide() {
   const int na = int(active_.size());
-#pragma omp parallel for schedule(dynamic, 2) if (na >= 64)
+  double out = 0.0;
+#pragma omp parallel for schedule(dynamic, 2) reduction(+ : out) if (na >= 64)
   for (int a = 0; a < na; ++a) {
     const int b = active_[a];
     // Bricks holding velocity targets take the general path; all others keep theirs.
     if (brick_fast_[b] && (brick_tgt_.empty() || brick_tgt_[b] == 0)) collide_brick_fast(b);
-    else collide_brick_general(b);
+    else out += collide_brick_general(b);
   }
+  mass_out_ += out;
 }
 
 template <class T>
@@ -37,6 +39,10 @@ void Lattice<T>::collide_brick_fast(int b) {
   T* __restrict d = dst_;
   const std::int64_t n = n_;
   T* ts = tau_state_.empty() ? nullptr : tau_state_.data();
+  // Coupling fields (force 3 per cell, tau override 1 per cell) are stored in the lane layout
+  // collide_row reads, so a row passes pointers into them and keeps this path.
+  const T* fo = force_.empty() ? nullptr : force_.data();
+  const T* to = tau_ovr_.empty() ? nullptr : tau_ovr_.data();
   const int nv = i1 - i0;
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) {
@@ -49,7 +55,8 @@ void Lattice<T>::collide_brick_fast(int b) {
 #pragma omp simd
           for (int v = 0; v < BX; ++v) f[q][v] = p[v];
         }
-        collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr);
+        collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr,
+                           fo ? fo + 3 * c0 : nullptr, to ? to + c0 : nullptr);
         for (int q = 0; q < Q; ++q) {
           T* __restrict p = d + q * n + c0;
 #pragma omp simd
@@ -57,20 +64,28 @@ void Lattice<T>::collide_brick_fast(int b) {
         }
         continue;
       }
-      T dummy = T(0);
-      for (int v = 0; v < nv; ++v) {
-        const std::int64_t c = c0 + v;
-        T f[Q];
-        for (int q = 0; q < Q; ++q) f[q] = s[q * n + c - off_[q]];
-        T& tstate = ts ? ts[c] : dummy;
-        collide(f, gx_, gy_, gz_, T(0), T(0), T(0), cp_, T(0), tstate);
-        for (int q = 0; q < Q; ++q) d[q * n + c] = f[q];
+      // Partial row at the x end of the lattice: the same row kernel, padded with rest lanes.
+      T f[Q][BX], tsr[BX], fer[3 * BX], tor[BX];
+      for (int q = 0; q < Q; ++q) {
+        const T* __restrict p = s + q * n + c0 - off_[q];
+        for (int v = 0; v < BX; ++v) f[q][v] = v < nv ? p[v] : T(0);
       }
+      for (int v = 0; v < BX; ++v) {
+        tsr[v] = ts && v < nv ? ts[c0 + v] : cp_.tau_max;
+        tor[v] = to && v < nv ? to[c0 + v] : T(0);
+        for (int a = 0; a < 3; ++a) fer[3 * v + a] = fo && v < nv ? fo[3 * (c0 + v) + a] : T(0);
+      }
+      collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? tsr : nullptr, fo ? fer : nullptr,
+                         to ? tor : nullptr);
+      for (int q = 0; q < Q; ++q)
+        for (int v = 0; v < nv; ++v) d[q * n + c0 + v] = f[q][v];
+      if (ts)
+        for (int v = 0; v < nv; ++v) ts[c0 + v] = tsr[v];
     }
 }
 
 template <class T>
-void Lattice<T>::collide_brick_general(int b) {
+double Lattice<T>::collide_brick_general(int b) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
   const int nv = i1 - i0;
@@ -85,6 +100,7 @@ void Lattice<T>::collide_brick_general(int b) {
   T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX];
   double dmr[BX];
   bool lane[BX];
+  double out_total = 0.0;  // mass that left through open faces
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) {
       const std::int64_t c0 = index(i0, j, k);
@@ -121,6 +137,7 @@ void Lattice<T>::collide_brick_general(int b) {
           if (all) continue;  // every neighbour fluid: the plain pull is right
         }
         const T phic = fs ? phi_[c] : T(1);
+        const int cls_c = iface ? nbcls_[c] : 0;
         // Own velocity for the gas-side reconstruction, from the post-collision populations.
         T ux0 = 0, uy0 = 0, uz0 = 0;
         if (iface) {
@@ -142,10 +159,16 @@ void Lattice<T>::collide_brick_general(int b) {
           const std::uint8_t t = flags_[nb];
           const int qb = opp(q);
           const T out = s[qb * n + c];
-          if (t == kLiquid || t == kInterface) {
+          if (t == kLiquid) {
+            if (iface) dm += double(fr[q][v]) - double(out);
+          } else if (t == kInterface) {
             if (iface) {
-              const double wgt = t == kLiquid ? 1.0 : 0.5 * (double(phic) + double(phi_[nb]));
-              dm += wgt * (double(fr[q][v]) - double(out));
+              // Thuerey (2007) Table 4.1: mass leaves cells without liquid neighbours and
+              // enters cells without gas neighbours; antisymmetric, so mass stays conserved.
+              const int cx = cls_c, cn = nbcls_[nb];
+              const double in = double(fr[q][v]), o = double(out);
+              const double dq = cx == cn ? in - o : (cx == 2 || cn == 1) ? in : -o;
+              dm += 0.5 * (double(phic) + double(phi_[nb])) * dq;
             }
           } else if (t == kGas) {
             fr[q][v] = feq_shifted<T>(q, T(1), ux0, uy0, uz0) +
@@ -183,8 +206,11 @@ void Lattice<T>::collide_brick_general(int b) {
           } else if (t >= kMoving0) {
             const Vec3& uw = wall_u_lu_[t - kMoving0];
             fr[q][v] = out + T(6.0 * w[q] * (ex[q] * uw.x() + ey[q] * uw.y() + ez[q] * uw.z()));
-          } else {  // kOpen: zero gradient
-            fr[q][v] = s[q * n + c];
+          } else {  // kOpen: zero gradient; what crosses the face leaves the domain
+            const T in = s[q * n + c];
+            fr[q][v] = in;
+            if (iface) dm += double(in) - double(out);
+            out_total += double(out) - double(in);
           }
         }
         dmr[v] = iface ? dm : 0.0;
@@ -225,6 +251,7 @@ void Lattice<T>::collide_brick_general(int b) {
         if (fs && flags_[c] == kInterface) mass_[c] += dmr[v];
       }
     }
+  return out_total;
 }
 
 template void Lattice<float>::stream_collide();

@@ -135,6 +135,23 @@ TEST(Geometry, HalfPipeVoxelisationAndLookup) {
   EXPECT_LT(s.bytes_per_cell(), 250.0);  // issue 4: <= 250 B per stored cell in float
 }
 
+TEST(Watch, LatticeSpeedAboveTheLimitStopsTheRun) {
+  // The Mach watch: with a limit far below the speeds of this dam break (gravity 1e-3 lattice
+  // per step gives |u| ~ 0.06 after 64 steps) the first check throws a NumericalError that
+  // names the cause and the cell.
+  FluidConfig c = channel_config();
+  c.u_lattice_abort = 1e-3;
+  Solver s(c);
+  try {
+    for (int n = 0; n < 64; ++n) s.step();
+    FAIL() << "no NumericalError";
+  } catch (const bd::NumericalError& e) {
+    EXPECT_EQ(e.module(), "lbm");
+    EXPECT_NE(e.cause().find("lattice speed"), std::string::npos) << e.cause();
+    EXPECT_NE(e.cause().find("cell ("), std::string::npos) << e.cause();
+  }
+}
+
 TEST(Api, ForceAndViscosityOverrideAreApplied) {
   FluidConfig c;
   c.dx_m = 1;

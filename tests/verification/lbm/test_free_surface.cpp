@@ -61,6 +61,35 @@ TEST(FreeSurface, MassConservedEachStepAndInterfaceClosed) {
   EXPECT_GT(s.n_interface_cells(), 0);
 }
 
+TEST(FreeSurface, OutletCountsTheMassLeaving) {
+  // Tilted open channel, lattice units, double: a block released against the closed x- end
+  // runs out through the open x+ face (zero-gradient outflow, stream.cpp). Reference: mass is
+  // conserved, so liquid + interface + excess + counted outflow stays constant to round-off
+  // (VERIFICATION.md free-surface mass: 1e-12 relative per step in double).
+  Quiet q;
+  FluidConfig c = lattice_config(0.51, "trt", 0.25, "double");
+  c.rheology.name = "newtonian";
+  c.free_surface = true;
+  c.gravity_m_s2 = Vec3(2e-5, 0, -1e-4);
+  c.geometry.lo_m = Vec3::Zero();
+  c.geometry.hi_m = Vec3(40, 6, 10);
+  c.geometry.faces = {Face::wall, Face::open, Face::wall, Face::wall, Face::wall, Face::open};
+  c.initial_fluid.push_back({Vec3::Zero(), Vec3(12, 6, 6)});
+  Solver s(c);
+  const double m0 = s.fluid_mass_lu();
+  double worst = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const double before = s.fluid_mass_lu() + s.outflow_mass_kg();  // rho0 = dx = 1: kg = lu
+    s.step();
+    worst = std::max(worst, std::abs(s.fluid_mass_lu() + s.outflow_mass_kg() - before) / m0);
+  }
+  std::printf("outlet: %.3f of the mass left, worst per-step balance error %.2e\n",
+              s.outflow_mass_kg() / m0, worst);
+  EXPECT_GT(s.outflow_mass_kg(), 0.05 * m0);  // the case does exercise the outlet
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(s.count_gas_liquid_contacts(), 0);
+}
+
 class DamBreak : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
