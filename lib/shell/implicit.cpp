@@ -18,6 +18,7 @@
 // is symmetric and a line search on the directional derivative of that potential is sound.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
 #include <Eigen/SparseCholesky>
@@ -44,8 +45,10 @@ struct Shell::Implicit {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analysed = false, factor_valid = false, K_valid = false;
   double c0_f = 0, ck_f = 0, shift_f = 0;  // coefficients of the factorised J
-  Eigen::VectorXd mdiag, r, d, rt, kv;
+  Eigen::VectorXd mdiag, r, d, rt, kv, q, alpha_h, rho_h;
+  Eigen::MatrixXd S, Y;  // L-BFGS history (columns)
   std::vector<double> x0[3], v0[3], a0[3], xa[3], f[3], xbest[3];
+  double force_floor = 0;  // N: membrane force of a 1e-6 strain over one spacing (scale floor, far above round-off)
   ImplicitStats stats;
 };
 
@@ -119,15 +122,21 @@ Shell::Implicit& Shell::implicit() {
   I.He.resize(size_t(ne) * 1296);
   I.mdiag.resize(I.nf);
   for (int d = 0; d < I.nf; ++d) I.mdiag[d] = mass_[I.dof_node[d]];
-  I.r.resize(I.nf); I.d.resize(I.nf); I.rt.resize(I.nf); I.kv.resize(I.nf);
+  I.r.resize(I.nf); I.d.resize(I.nf); I.rt.resize(I.nf); I.kv.resize(I.nf); I.q.resize(I.nf);
+  const int mh = config_.integrator.quasi_newton_pairs;
+  I.S.resize(I.nf, mh); I.Y.resize(I.nf, mh); I.alpha_h.resize(mh); I.rho_h.resize(mh);
   for (int k = 0; k < 3; ++k)
     for (auto* v : {&I.x0[k], &I.v0[k], &I.a0[k], &I.xa[k], &I.f[k], &I.xbest[k]}) v->assign(nn, 0.0);
+  double cm = 0;
+  for (const auto& m : mat_) cm = std::max(cm, m.Cm);
+  I.force_floor = 1e-6 * cm * mesh_.spacing_m;
   I.ready = true;
   log::debug("shell implicit: ", I.nf, " free DOFs, ", I.K.nonZeros(), " tangent non-zeros, ", raw.size(), " scatter blocks");
   return I;
 }
 
 namespace {
+double wall() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 struct Coefficients {
   double am, af, beta, gamma;
 };
@@ -178,7 +187,7 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
     internal_forces(I.xa[0].data(), I.xa[1].data(), I.xa[2].data(), I.f[0].data(), I.f[1].data(), I.f[2].data(),
                     nullptr, nullptr, nullptr);
     ++I.stats.force_evaluations;
-    double rmax = 0, scale = 0;
+    double rmax = 0, scale = I.force_floor;
     for (int d = 0; d < nf; ++d) {
       const int i = I.dof_node[d], k = I.dof_comp[d];
       double a1, v1;
@@ -203,9 +212,10 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
       rmax = out.lpNorm<Eigen::Infinity>();
     }
     out /= (1 - af);
-    return rmax / std::max(scale, 1e-300);
+    return rmax / scale;
   };
   auto refresh = [&](bool new_tangent) {
+    const double t0 = wall();
     if (new_tangent) {
       expand_to_control(mesh_, I.xa[0].data(), I.xa[1].data(), I.xa[2].data(), xc_.data(), yc_.data(), zc_.data());
       for (int e = 0; e < ne; ++e) {
@@ -214,7 +224,7 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
           const int c = mesh_.patch[e][q];
           xe[q][0] = xc_[c]; xe[q][1] = yc_[c]; xe[q][2] = zc_[c];
         }
-        element_hessian(qt_, &ref_[size_t(e) * nq], mat_[e], xe, &I.He[size_t(e) * 1296]);
+        element_hessian(qt_, &ref_[size_t(e) * nq], mat_[e], xe, &I.He[size_t(e) * 1296], ic.tension_only_tangent);
       }
       double* val = I.K.valuePtr();
       std::fill(val, val + I.K.nonZeros(), 0.0);
@@ -233,6 +243,8 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
       I.K_valid = true;
       ++I.stats.tangents;
     }
+    const double t1 = wall();
+    I.stats.tangent_s += t1 - t0;
     // J = (c0 + shift) M + ck K; a shift (extra mass term) only where J is not positive definite,
     // which changes the iteration matrix, not the solution.
     double shift = 0;
@@ -245,11 +257,12 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
       I.ldlt.factorize(I.J);
       ++I.stats.factorisations;
       if (I.ldlt.info() == Eigen::Success && I.ldlt.vectorD().minCoeff() > 0) {
+        I.stats.factor_s += wall() - t1;
         I.factor_valid = true; I.c0_f = c0; I.ck_f = ck; I.shift_f = shift;
         if (shift > 0) log::debug("shell implicit: tangent indefinite, iteration matrix shifted by ", shift, " M at t = ", time_s_);
         return;
       }
-      shift = shift == 0 ? c0 : 10 * shift;
+      shift = shift == 0 ? 0.1 * c0 : 4 * shift;
     }
     throw NumericalError("shell", log::cat("implicit: iteration matrix not positive definite even with a mass shift at t = ",
                                            time_s_, " s"));
@@ -276,21 +289,41 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
   double rel = residual(I.r);
   double rn = I.r.norm();
   bool fresh = false;  // factor assembled at this iterate
+  int hist = 0, head = 0;  // L-BFGS pairs stored / next slot (reset per step and per refresh)
+  const int m_hist = int(I.S.cols());
+  const int slow = ic.refresh_iterations;
   int it = 0;
   for (; it <= ic.newton_max_iter; ++it) {
     if (!std::isfinite(rel)) { restore(); return false; }
     if (rel <= ic.newton_tol) break;
     if (it == ic.newton_max_iter) { restore(); return false; }
-    if (!I.factor_valid || !I.K_valid) { refresh(true); fresh = true; }
-    else if (I.c0_f != c0 || I.ck_f != ck) refresh(false);
-    I.d = I.ldlt.solve(-I.r);
+    if (!I.factor_valid || !I.K_valid || (it == 2 * slow && !fresh)) { refresh(true); fresh = true; hist = 0; }
+    else if (I.c0_f != c0 || I.ck_f != ck) { refresh(false); hist = 0; }
+    // Direction: L-BFGS two-loop recursion with the factorised J as the initial inverse Hessian
+    // (quasi-Newton corrections of a stale tangent; exact Newton when the factor is fresh).
+    const double ts = wall();
+    I.q = I.r;
+    for (int h = 0; h < hist; ++h) {
+      const int c = (head - 1 - h + m_hist) % m_hist;
+      I.alpha_h[c] = I.rho_h[c] * I.S.col(c).dot(I.q);
+      I.q.noalias() -= I.alpha_h[c] * I.Y.col(c);
+    }
+    I.d = I.ldlt.solve(I.q);
+    for (int h = hist - 1; h >= 0; --h) {
+      const int c = (head - 1 - h + m_hist) % m_hist;
+      const double bh = I.rho_h[c] * I.Y.col(c).dot(I.d);
+      I.d.noalias() += (I.alpha_h[c] - bh) * I.S.col(c);
+    }
+    I.d = -I.d;
+    I.stats.solve_s += wall() - ts;
     double g0 = I.r.dot(I.d);
-    if (!(g0 < 0) && !fresh) {  // stale factor gave no descent direction: refresh and retry
-      refresh(true); fresh = true;
-      I.d = I.ldlt.solve(-I.r);
+    if (!(g0 < 0) && !fresh) {  // stale model gave no descent direction: refresh and retry
+      refresh(true); fresh = true; hist = 0;
+      I.d = -I.ldlt.solve(I.r);
       g0 = I.r.dot(I.d);
     }
     for (int k = 0; k < 3; ++k) std::copy(X[k], X[k] + nn, I.xbest[k].begin());
+    double s_acc = 1.0;
     set_x(1.0);
     double rel_t = residual(I.rt);
     double rn_t = I.rt.norm();
@@ -300,21 +333,30 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
       ++I.stats.line_searches;
       double sa = 0, ga_ = g0, sb = 1, gb = std::isfinite(rn_t) ? I.rt.dot(I.d) : 1e300;
       if (gb > 0) {
-        double s = 1;
         for (int ls = 0; ls < 6; ++ls) {
-          s = std::isfinite(gb) && gb < 1e299 ? sa - ga_ * (sb - sa) / (gb - ga_) : 0.5 * (sa + sb);
-          s = std::clamp(s, sa + 0.05 * (sb - sa), sb - 0.05 * (sb - sa));
-          set_x(s);
+          double sl = std::isfinite(gb) && gb < 1e299 ? sa - ga_ * (sb - sa) / (gb - ga_) : 0.5 * (sa + sb);
+          sl = std::clamp(sl, sa + 0.05 * (sb - sa), sb - 0.05 * (sb - sa));
+          set_x(sl);
+          s_acc = sl;
           rel_t = residual(I.rt);
           rn_t = I.rt.norm();
           const double gs = std::isfinite(rn_t) ? I.rt.dot(I.d) : 1e300;
           if (std::abs(gs) <= 0.5 * std::abs(g0)) break;
-          if (gs > 0) { sb = s; gb = gs; } else { sa = s; ga_ = gs; }
+          if (gs > 0) { sb = sl; gb = gs; } else { sa = sl; ga_ = gs; }
         }
       }
-      I.factor_valid = false;  // the line search says the factor is a poor model here
-    } else if (!fresh && rn_t > ic.refresh_ratio * rn) {
-      I.factor_valid = false;  // slow contraction: refresh at the next iteration
+    }
+    // Curvature pair (s, y) for the quasi-Newton update; kept only when s.y > 0.
+    if (std::isfinite(rn_t) && m_hist > 0) {
+      const int c = head;
+      I.S.col(c) = s_acc * I.d;
+      I.Y.col(c) = I.rt - I.r;
+      const double sy = I.S.col(c).dot(I.Y.col(c));
+      if (sy > 1e-14 * I.S.col(c).norm() * I.Y.col(c).norm()) {
+        I.rho_h[c] = 1.0 / sy;
+        head = (head + 1) % m_hist;
+        hist = std::min(hist + 1, m_hist);
+      }
     }
     const bool stalled = fresh && !(rn_t < 0.5 * rn);
     fresh = false;
@@ -326,6 +368,8 @@ bool Shell::try_implicit(double dt, const std::string& scheme) {
     // while it is already far below the forces; further iterations only stir round-off.
     if (stalled && rel <= 1e-6) break;
   }
+  // Slow step: refresh the tangent at the start of the next one.
+  if (it > slow) I.factor_valid = false;
   // Converged: update velocities and accelerations; work of the held external force and of damping.
   double wext = 0, wd = 0;
   for (int d = 0; d < nf; ++d) {

@@ -152,7 +152,7 @@ void element_forces(const QuadratureTable& qt, const QpRef* ref, const ElementMa
 //                       v . d2n = (1/j^2)[-(v.u)(n.u') - (v.u')(n.u) - (v.n)(u.u') + 3 (v.n)(n.u)(n.u')]
 //                               + (N_i,1 N_j,2 - N_i,2 N_j,1) (e_k x e_l) . P v / j.
 void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementMaterial& mat,
-                     const double (&x)[kPatchSize][3], double* Hout) {
+                     const double (&x)[kPatchSize][3], double* Hout, bool tension_only) {
   using M36 = Eigen::Matrix<double, 36, 36>;
   using D36 = Eigen::Matrix<double, 3, 36>;
   M36 H = M36::Zero();
@@ -170,6 +170,24 @@ void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementM
     contract_H(r.Ainv, mat.nu, be, m);
     for (int k = 0; k < 3; ++k) { n[k] *= mat.Cm; m[k] *= mat.Db; }
     const double dA = r.dA_m2;
+    double ng[3] = {n[0], n[1], n[2]};  // resultant used in the membrane geometric part
+    if (tension_only) {
+      // PSD part of the symmetric 2x2 [n11 n12; n12 n22]: clamp negative eigenvalues to zero.
+      const double tr = 0.5 * (n[0] + n[2]), df = 0.5 * (n[0] - n[2]);
+      const double rad = std::sqrt(df * df + n[1] * n[1]);
+      const double l1 = tr + rad, l2 = tr - rad;
+      if (l2 < 0) {
+        if (l1 <= 0) { ng[0] = ng[1] = ng[2] = 0; }
+        else {
+          // eigenvector of l1: (n12, l1 - n11) or (l1 - n22, n12)
+          double ex = n[1], ey = l1 - n[0];
+          if (std::abs(ex) + std::abs(ey) < 1e-300 * (1 + std::abs(l1))) { ex = l1 - n[2]; ey = n[1]; }
+          const double nn2 = ex * ex + ey * ey;
+          if (nn2 > 0) { ng[0] = l1 * ex * ex / nn2; ng[1] = l1 * ex * ey / nn2; ng[2] = l1 * ey * ey / nn2; }
+          else { ng[0] = std::max(n[0], 0.0); ng[1] = 0; ng[2] = std::max(n[2], 0.0); }
+        }
+      }
+    }
     // Voigt elasticity: quadratic form s:H:s = s^T C s, C = diag(1,2,1) [contract_H(e_0..2)].
     Eigen::Matrix3d C;
     for (int c = 0; c < 3; ++c) {
@@ -221,10 +239,11 @@ void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementM
     // Rank-2 and rank-1 parts of v . d2n: -(q p^T + p q^T) + 3 vn p p^T, scaled by 1/j^2.
     H.noalias() += (dA * ij2) * (3 * vn * P * P.transpose() - Q * P.transpose() - P * Q.transpose());
     const double gvx = gv.x, gvy = gv.y, gvz = gv.z;
+    // The block terms are symmetric under (i, k) <-> (j, l): compute j >= i and mirror.
     for (int i = 0; i < kPatchSize; ++i)
-      for (int j = 0; j < kPatchSize; ++j) {
+      for (int j = i; j < kPatchSize; ++j) {
         const double d1i = bp.d[0][i], d2i = bp.d[1][i], d1j = bp.d[0][j], d2j = bp.d[1][j];
-        const double s = n[0] * d1i * d1j + n[1] * (d1i * d2j + d2i * d1j) + n[2] * d2i * d2j;
+        const double s = ng[0] * d1i * d1j + ng[1] * (d1i * d2j + d2i * d1j) + ng[2] * d2i * d2j;
         const double wij = dot(w[i], w[j]);
         const double cij = d1i * d2j - d2i * d1j;
         const double wi[3] = {w[i].x, w[i].y, w[i].z}, wj[3] = {w[j].x, w[j].y, w[j].z};
@@ -236,6 +255,7 @@ void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementM
                        cij * eps[k][l];
             if (k == l) h += s;
             H(3 * i + k, 3 * j + l) += dA * h;
+            if (j != i) H(3 * j + l, 3 * i + k) += dA * h;
           }
       }
   }

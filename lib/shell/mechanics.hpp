@@ -57,7 +57,10 @@ void element_forces(const QuadratureTable& qt, const QpRef* ref, const ElementMa
 /// overwritten: the analytic second derivative of the same discrete energy (material part
 /// D^T C D for membrane and bending strains, geometric parts from the membrane resultant, the
 /// variation of a_a,b and the first and second variation of the unit normal a_3). Symmetric.
+/// tension_only: the membrane geometric part uses only the tensile part of the resultant n^ab
+/// (its positive semi-definite projection), which keeps an iteration matrix positive definite
+/// under membrane compression (wrinkling); not the exact Hessian then.
 void element_hessian(const QuadratureTable& qt, const QpRef* ref, const ElementMaterial& mat,
-                     const double (&x)[kPatchSize][3], double* H);
+                     const double (&x)[kPatchSize][3], double* H, bool tension_only = false);
 
 }  // namespace bd::shell

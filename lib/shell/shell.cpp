@@ -34,7 +34,8 @@ void validate(const ShellConfig& c) {
   if (!(i.rho_inf >= 0 && i.rho_inf <= 1)) is.push_back({"", "shell.rho_inf", std::to_string(i.rho_inf), "must be in [0, 1]"});
   if (!(i.newton_tol > 0 && i.newton_tol < 1)) is.push_back({"", "shell.newton_tol", std::to_string(i.newton_tol), "must be in (0, 1)"});
   if (!(i.newton_max_iter >= 1)) is.push_back({"", "shell.newton_max_iter", std::to_string(i.newton_max_iter), "must be >= 1"});
-  if (!(i.refresh_ratio > 0 && i.refresh_ratio < 1)) is.push_back({"", "shell.refresh_ratio", std::to_string(i.refresh_ratio), "must be in (0, 1)"});
+  if (!(i.refresh_iterations >= 1)) is.push_back({"", "shell.refresh_iterations", std::to_string(i.refresh_iterations), "must be >= 1"});
+  if (!(i.quasi_newton_pairs >= 0 && i.quasi_newton_pairs <= 100)) is.push_back({"", "shell.quasi_newton_pairs", std::to_string(i.quasi_newton_pairs), "must be in [0, 100]"});
   if (!(i.max_halvings >= 0 && i.max_halvings <= 20)) is.push_back({"", "shell.max_halvings", std::to_string(i.max_halvings), "must be in [0, 20]"});
   if (!(i.auto_max_substeps >= 1)) is.push_back({"", "shell.auto_max_substeps", std::to_string(i.auto_max_substeps), "must be >= 1"});
   if (!(i.safety > 0 && i.safety <= 1)) is.push_back({"", "shell.safety", std::to_string(i.safety), "must be in (0, 1]"});

@@ -45,21 +45,27 @@ struct DampingConfig {
 ///   above its explicit limit.
 /// "auto" (default): per advance(), explicit when it needs at most auto_max_substeps
 ///   sub-steps, generalized_alpha otherwise (threshold from the measured costs, docs/shell.md).
-/// Implicit steps solve the incremental problem by modified Newton: analytic tangent, sparse
-/// LDL^T with the symbolic factorisation computed once, the factor reused across iterations
-/// and steps while the residual falls by at least `refresh_ratio` per iteration, a line search
-/// on the directional derivative of the incremental potential, and step halving when Newton
-/// fails (up to max_halvings times).
+/// Implicit steps minimise the incremental potential by quasi-Newton iterations: analytic
+/// tangent, sparse LDL^T with the symbolic factorisation computed once, the factor reused
+/// across iterations and steps as the initial inverse Hessian of an L-BFGS update (refreshed
+/// after slow steps), a line search on the potential's directional derivative, and step
+/// halving when the iteration fails (up to max_halvings times).
 struct IntegratorConfig {
   std::string name = "auto";
   double safety = 0.8;            ///< fraction of the explicit stability limit
-  double newton_tol = 1e-8;       ///< relative residual tolerance (implicit): |r|_inf <= tol * force scale
+  double newton_tol = 1e-6;       ///< relative residual tolerance (implicit): |r|_inf <= tol * force scale
   int newton_max_iter = 30;       ///< Newton iteration cap per step (implicit)
   double max_dt_s = 2.5e-3;       ///< largest implicit step used by advance() (s)
   double rho_inf = 0.5;           ///< generalized_alpha high-frequency spectral radius, [0, 1]
-  double refresh_ratio = 0.3;     ///< refresh tangent + factor when |r_k+1| / |r_k| exceeds this
+  /// Refresh tangent + factor at the start of the next step after a step that needed more
+  /// than this many quasi-Newton iterations (and within a step after twice as many).
+  int refresh_iterations = 6;
+  int quasi_newton_pairs = 8;
+  /// Iteration matrix with only the tensile part of the membrane geometric stiffness (positive
+  /// definite under compression; the quasi-Newton pairs restore the missing curvature).
+  bool tension_only_tangent = true;     ///< L-BFGS (s, y) pairs kept on top of the factorised tangent
   int max_halvings = 6;           ///< implicit step halvings on Newton failure before giving up
-  int auto_max_substeps = 8;      ///< "auto": explicit while it needs at most this many sub-steps
+  int auto_max_substeps = 100;    ///< "auto": explicit while it needs at most this many sub-steps
   /// Re-measure the explicit stable step every this many advance() calls (0: never), since
   /// membrane tension raises omega_max as the barrier deforms.
   int dt_update_interval = 500;
@@ -69,6 +75,7 @@ struct IntegratorConfig {
 struct ImplicitStats {
   long steps = 0, newton_iterations = 0, force_evaluations = 0, tangents = 0, factorisations = 0,
        halvings = 0, line_searches = 0;
+  double tangent_s = 0, factor_s = 0, solve_s = 0;  ///< wall time in assembly, factorisation, solves
 };
 
 struct ShellConfig {
