@@ -137,11 +137,15 @@ void execute(const SweepArgs& a) {
   // Check every member's scene before anything runs (the checks of `validate` and `run`).
   std::vector<bd::InputIssue> issues;
   std::set<std::string> seen;
-  for (size_t m = 0; m < n; ++m) {
-    std::vector<std::string> sets = a.s.sets;
+  // A member's overrides: --set, --quality, then its varied values (so a varied key wins).
+  auto overrides = [&](size_t m) {
+    std::vector<std::string> sets = with_quality(a.s, a.s.sets);
     sets.insert(sets.end(), member_sets[m].begin(), member_sets[m].end());
+    return sets;
+  };
+  for (size_t m = 0; m < n; ++m) {
     std::vector<bd::InputIssue> mi;
-    collect_scene_issues(a.scene, with_quality(a.s, sets), cat, mi);
+    collect_scene_issues(a.scene, overrides(m), cat, mi);
     for (auto& i : mi)
       if (seen.insert(i.str()).second) issues.push_back(std::move(i));
   }
@@ -163,11 +167,9 @@ void execute(const SweepArgs& a) {
   write_tables(-1);
   for (size_t m = 0; m < n; ++m) {
     bd::log::info("sweep: member ", m + 1, " of ", n, ": ", rows[m].folder);
-    std::vector<std::string> sets = a.s.sets;
-    sets.insert(sets.end(), member_sets[m].begin(), member_sets[m].end());
     MemberOutcome o;
     try {
-      o = run_member(a.s, a.scene, with_quality(a.s, sets), cat, a.out + "/" + rows[m].folder);
+      o = run_member(a.s, a.scene, overrides(m), cat, a.out + "/" + rows[m].folder);
     } catch (const bd::Interrupted&) {
       rows[m].status = "interrupted";
       rows[m].exit_code = interrupted;
