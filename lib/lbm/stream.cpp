@@ -99,6 +99,7 @@ double Lattice<T>::collide_brick_general(int b) {
   T fr[Q][BX];
   T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX];
   double dmr[BX];
+  T drop[BX];  // density of droplet lanes (0 = not a droplet)
   bool lane[BX];
   double out_total = 0.0;  // mass that left through open faces
   for (int k = k0; k < k1; ++k)
@@ -123,7 +124,9 @@ double Lattice<T>::collide_brick_general(int b) {
           for (int v = nv; v < BX; ++v) fr[q][v] = T(0);
         }
       }
+      bool any_drop = false;
       for (int v = 0; v < BX; ++v) {
+        drop[v] = 0;
         dmr[v] = 0.0;
         if (!lane[v]) {
           for (int q = 0; q < Q; ++q) fr[q][v] = T(0);  // padding lane: rest state
@@ -138,6 +141,7 @@ double Lattice<T>::collide_brick_general(int b) {
         }
         const T phic = fs ? phi_[c] : T(1);
         const int cls_c = iface ? nbcls_[c] : 0;
+        bool attached = false;  // an interface neighbour touches liquid
         // Own velocity for the gas-side reconstruction, from the post-collision populations.
         T ux0 = 0, uy0 = 0, uz0 = 0;
         if (iface) {
@@ -163,6 +167,7 @@ double Lattice<T>::collide_brick_general(int b) {
             if (iface) dm += double(fr[q][v]) - double(out);
           } else if (t == kInterface) {
             if (iface) {
+              attached |= nbcls_[nb] != 1;
               // Thuerey (2007) Table 4.1: mass leaves cells without liquid neighbours and
               // enters cells without gas neighbours; antisymmetric, so mass stays conserved.
               const int cx = cls_c, cn = nbcls_[nb];
@@ -214,20 +219,30 @@ double Lattice<T>::collide_brick_general(int b) {
           }
         }
         dmr[v] = iface ? dm : 0.0;
+        // A droplet (interface cell without liquid neighbours whose interface neighbours have
+        // none either) cannot move on the lattice: under gravity it would gain speed in place
+        // without bound. Its weight is cancelled instead (docs/lbm.md "Standard case").
+        if (iface && cls_c == 1 && !attached) {
+          T r = 1;
+          for (int q = 0; q < Q; ++q) r += fr[q][v];
+          drop[v] = r;
+          any_drop = true;
+        }
       }
       for (int v = 0; v < BX; ++v) {
         const std::int64_t c = c0 + v;
         const bool ok = lane[v];
-        fe[3 * v] = has_f && ok ? force_[3 * c] : T(0);
-        fe[3 * v + 1] = has_f && ok ? force_[3 * c + 1] : T(0);
-        fe[3 * v + 2] = has_f && ok ? force_[3 * c + 2] : T(0);
+        fe[3 * v] = (has_f && ok ? force_[3 * c] : T(0)) - drop[v] * gx_;
+        fe[3 * v + 1] = (has_f && ok ? force_[3 * c + 1] : T(0)) - drop[v] * gy_;
+        fe[3 * v + 2] = (has_f && ok ? force_[3 * c + 2] : T(0)) - drop[v] * gz_;
         tov[v] = has_t && ok ? tau_ovr_[c] : T(0);
         tsr[v] = ts && ok ? ts[c] : cp_.tau_max;
         if (has_g) {
           for (int a = 0; a < 4; ++a) tg[4 * v + a] = ok ? tgt_[4 * c + a] : T(0);
         }
       }
-      collide_row<T, BX>(fr, gx_, gy_, gz_, cp_, ts ? tsr : nullptr, has_f ? fe : nullptr,
+      collide_row<T, BX>(fr, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
+                         has_f || any_drop ? fe : nullptr,
                          has_t ? tov : nullptr, has_g ? tg : nullptr, has_g ? ftg : nullptr);
       if (has_g)
         for (int v = 0; v < nv; ++v)
