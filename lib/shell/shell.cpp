@@ -221,11 +221,14 @@ void Shell::advance(double dt_outer_s) {
     update_stable_dt();
   ++n_advance_;
   // Resolve "auto": explicit while its sub-step count stays small (measured costs: docs/shell.md).
-  std::string scheme = ic.name;
-  if (scheme == "auto") {
+  // Names by reference to static strings: no allocation per call.
+  static const std::string kExplicit = "central_difference", kImplicit = "generalized_alpha";
+  const std::string* chosen = &ic.name;
+  if (ic.name == "auto") {
     const int n_expl = std::max(1, int(std::ceil(dt_outer_s / stable_dt_s() * (1 - 1e-12))));
-    scheme = n_expl <= ic.auto_max_substeps ? "central_difference" : "generalized_alpha";
+    chosen = n_expl <= ic.auto_max_substeps ? &kExplicit : &kImplicit;
   }
+  const std::string& scheme = *chosen;
   if (scheme != last_integrator_ && !last_integrator_.empty()) {
     // Switching between schemes: both re-derive their start accelerations from the forces.
     forces_valid_ = false;
@@ -246,8 +249,10 @@ void Shell::advance(double dt_outer_s) {
 }
 
 void Shell::step(double dt) {
-  std::string scheme = config_.integrator.name;
-  if (scheme == "auto") scheme = dt <= stable_dt_s() ? "central_difference" : "generalized_alpha";
+  static const std::string kExplicit = "central_difference", kImplicit = "generalized_alpha";
+  const std::string& scheme = config_.integrator.name != "auto" ? config_.integrator.name
+                              : dt <= stable_dt_s()             ? kExplicit
+                                                                : kImplicit;
   if (scheme != last_integrator_ && !last_integrator_.empty()) { forces_valid_ = false; nm_init_ = false; }
   last_integrator_ = scheme;
   step_with(scheme, dt);
