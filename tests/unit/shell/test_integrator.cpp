@@ -61,3 +61,20 @@ TEST(Integrator, BadIntegratorInputNamesKeyValueAndAllowed) {
   c.integrator.newton_tol = 0;
   EXPECT_THROW(Shell s(c), InputError);
 }
+
+TEST(Integrator, ImplicitShellAtRestNeedsNoIterations) {
+  // A shell at rest under no load is already in equilibrium: the residual is round-off of f_int
+  // (~1e-15 E h s) and the convergence scale's floor (1e-6 E h s) must accept it at once
+  // (without the floor every step failed and was halved to the limit).
+  log::set_level(log::Level::warn);
+  for (const std::string integ : {"generalized_alpha", "newmark"}) {
+    ShellConfig c = small(0.25e9);
+    c.integrator.name = integ;
+    Shell s(c);
+    for (int k = 0; k < 3; ++k) s.advance(1.86e-3);
+    EXPECT_EQ(s.implicit_stats().steps, 3) << integ;
+    EXPECT_EQ(s.implicit_stats().newton_iterations, 0) << integ;
+    EXPECT_EQ(s.implicit_stats().halvings, 0) << integ;
+    EXPECT_LT(s.max_displacement_m(), 1e-12) << integ;
+  }
+}
