@@ -171,23 +171,42 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     }
     g.f[i] = f;
     g.t[i] = t;
-    if (fin == Finish::none || !act[i]) continue;
-    if (fin == Finish::gear_correct) {
-      const Vec3 da = f * g.inv_m[i] - g.a[i];
-      g.x[i] += k0 * da;
-      g.v[i] += k1 * da;
-      g.a[i] += da;
-      g.x3[i] += k3 * da;
-      g.x4[i] += k4 * da;
-      g.x5[i] += k5 * da;
-      const Vec3 dw = t * g.inv_I[i] - g.wd[i];
-      g.w[i] += q0 * dw;
-      g.wd[i] += dw;
-      g.w2[i] += q2 * dw;
-      g.w3[i] += q3 * dw;
-    } else {
-      g.v[i] += (hh * g.inv_m[i]) * f;
-      g.w[i] += (hh * g.inv_I[i]) * t;
+    if (fin != Finish::verlet_kick || !act[i]) continue;
+    g.v[i] += (hh * g.inv_m[i]) * f;
+    g.w[i] += (hh * g.inv_I[i]) * t;
+  }
+  if (fin == Finish::gear_correct) {
+    // Gear corrector as one flat loop over the 3n components (after the reduction's barrier);
+    // removed grains have 1/m = 1/I = 0 here and zero derivatives, so they do not move.
+    const long n3 = 3 * n;
+    const double* __restrict FF = g.f.data()->data();
+    const double* __restrict TT = g.t.data()->data();
+    const double* __restrict IM = inv_m3_.data();
+    const double* __restrict II = inv_I3_.data();
+    double* __restrict X = g.x.data()->data();
+    double* __restrict V = g.v.data()->data();
+    double* __restrict A = g.a.data()->data();
+    double* __restrict B = g.x3.data()->data();
+    double* __restrict C = g.x4.data()->data();
+    double* __restrict D = g.x5.data()->data();
+    double* __restrict W = g.w.data()->data();
+    double* __restrict AL = g.wd.data()->data();
+    double* __restrict B2 = g.w2.data()->data();
+    double* __restrict B3 = g.w3.data()->data();
+#pragma omp for simd schedule(static) nowait
+    for (long k = 0; k < n3; ++k) {
+      const double da = FF[k] * IM[k] - A[k];
+      X[k] += k0 * da;
+      V[k] += k1 * da;
+      A[k] += da;
+      B[k] += k3 * da;
+      C[k] += k4 * da;
+      D[k] += k5 * da;
+      const double dw = TT[k] * II[k] - AL[k];
+      W[k] += q0 * dw;
+      AL[k] += dw;
+      B2[k] += q2 * dw;
+      B3[k] += q3 * dw;
     }
   }
 }

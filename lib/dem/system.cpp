@@ -154,6 +154,13 @@ void System::initialise() {
   thr_disp2_.assign(n_threads_, 0.0);
   thr_bad_.assign(n_threads_, -1);
   wall_spring_.assign(walls_.size() * n, Vec3::Zero());
+  inv_m3_.assign(3 * n, 0.0);
+  inv_I3_.assign(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      inv_m3_[3 * i + c] = g_.active[i] ? g_.inv_m[i] : 0.0;
+      inv_I3_[3 * i + c] = g_.active[i] ? g_.inv_I[i] : 0.0;
+    }
   log::info("dem: ", n, " grains, ", walls_.size(), " walls, ", outflows_.size(), " outflows, integrator ",
             cfg_.integrator, ", tangential ", cfg_.tangential_model, ", skin ", skin_m_, " m, ",
             n_threads_, " threads");
@@ -186,6 +193,8 @@ void System::apply_outflows() {
       if ((g_.x[i] - o.point_m).dot(o.normal) < 0.0) {
         g_.active[i] = 0;  // frozen: zero velocity and Gear derivatives
         for (auto* a : {&g_.v, &g_.w, &g_.a, &g_.x3, &g_.x4, &g_.x5, &g_.wd, &g_.w2, &g_.w3}) (*a)[i].setZero();
+        if (inv_m3_.size() == 3 * g_.size())
+          for (int c = 0; c < 3; ++c) inv_m3_[3 * i + c] = inv_I3_[3 * i + c] = 0.0;
         ++diag_.n_out;
         diag_.mass_out_kg += g_.m[i];
         removed = true;

@@ -139,6 +139,9 @@ class System {
   std::vector<double> thr_disp2_;  // per-thread largest squared displacement since the build
   std::vector<long> thr_bad_;      // per-thread index of a non-finite position (-1: none)
   std::vector<int> split_;         // balanced row ranges of the pair loop, one per thread
+  // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
+  // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.
+  std::vector<double> inv_m3_, inv_I3_;
   bool force_rebuild_ = true;
   double gear_k_[6] = {0, 0, 0, 0, 0, 0}, gear_q_[3] = {0, 0, 0}, kick_h_ = 0.0;
   TimeStepPlan plan_;
