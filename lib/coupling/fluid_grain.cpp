@@ -11,6 +11,8 @@ namespace bd::coupling {
 FluidGrainCoupling::FluidGrainCoupling(lbm::Solver& fluid, FluidGrainParams p, const Vec3& g)
     : fluid_(fluid), p_(p), g_(g) {
   const auto& u = fluid_.units();
+  const auto d = fluid_.dims();
+  cell_load_.assign(static_cast<size_t>(fluid_.cell(d[0] - 1, d[1] - 1, d[2] - 1)) + 1, 0.0);  // ids up to the last cell
   // mu = rho c_s^2 (tau - 1/2) dx^2 / dt (paper Eq. 2.4 in SI), c_s^2 = 1/3.
   mu_in_ = p_.interior_viscosity_Pa_s > 0
                ? p_.interior_viscosity_Pa_s
@@ -94,16 +96,22 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       // beta dt > m_red and diverges above 2 m_red. beta is therefore capped at m_red / dt (the
       // force that removes the relative velocity in one step): exact drag wherever the step
       // resolves the drag time m_red / beta, the grain locked to the fluid where it does not.
+      // Several grains can load one cell; the second pass below caps their sum.
       const double speed = u_rel.norm();
-      const double beta = phi * drag_force(Vec3(speed, 0, 0), r, rho, p_.drag_viscosity_Pa_s).x() / std::max(speed, 1e-300);
+      double beta = phi * drag_force(Vec3(speed, 0, 0), r, rho, p_.drag_viscosity_Pa_s).x() / std::max(speed, 1e-300);
       const double m_g = g.m[gi], m_f = rho * V_cell / sum_w2;
       const double m_red = m_g * m_f / (m_g + m_f);
       const double beta_cap = m_red / u.dt_s();
-      if (beta > beta_cap) ++counts_.n_drag_capped;
-      const Vec3 Fd = std::min(beta, beta_cap) * u_rel;
-      F_fixed_[gi] += Fd;
-      for (int q = 0; q < nk; ++q) pending_.push_back({cells[q], -wts[q] * Fd / V_cell, false});
-      counts_.force_on_fluid_N -= Fd;
+      if (beta > beta_cap) beta = beta_cap, ++counts_.n_drag_capped;
+      DragGrain dg;
+      dg.grain = gi, dg.n = nk, dg.beta = beta, dg.u_rel = u_rel;
+      for (int q = 0; q < nk; ++q) {
+        dg.cell[q] = cells[q], dg.w[q] = wts[q];
+        if (cell_load_[cells[q]] == 0) loaded_.push_back(cells[q]);
+        // fraction of the cell's own fluid velocity the drag on it removes per step
+        cell_load_[cells[q]] += wts[q] * beta * u.dt_s() / (fluid_.density_kg_m3(cells[q]) * V_cell);
+      }
+      drag_.push_back(dg);
       if (p_.buoyancy) F_fixed_[gi] -= u.rho0_kg_m3() * V * phi * g_;
       ++counts_.n_drag;
       counts_.n_cells += nk;
@@ -137,6 +145,22 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     if (fill_sum > 0) ++counts_.n_resolved;
     if (p_.buoyancy && fill_sum > 0) F_fixed_[gi] -= u.rho0_kg_m3() * V * (fill_sum / inside) * g_;
   }
+  // Drag, second pass: the cells' own velocities must not overshoot either. A cell loaded by
+  // several grains loses the fraction L = sum_g w_g beta_g dt / (rho V_cell) of its relative
+  // velocity per step; where L > 1 every grain acting on it has its beta scaled by 1 / L (the
+  // largest L over its cells), so that no cell's fluid is driven past its grains' velocity.
+  for (const auto& dg : drag_) {
+    double Lmax = 1.0;
+    for (int q = 0; q < dg.n; ++q) Lmax = std::max(Lmax, cell_load_[dg.cell[q]]);
+    if (Lmax > 1.0) ++counts_.n_drag_capped;
+    const Vec3 Fd = (dg.beta / Lmax) * dg.u_rel;
+    F_fixed_[dg.grain] += Fd;
+    for (int q = 0; q < dg.n; ++q) pending_.push_back({dg.cell[q], -dg.w[q] * Fd / V_cell, false});
+    counts_.force_on_fluid_N -= Fd;
+  }
+  for (auto c : loaded_) cell_load_[c] = 0.0;
+  loaded_.clear();
+  drag_.clear();
   for (auto c : forced_) fluid_.set_force_density(c, Vec3::Zero());
   forced_.clear();
   fluid_.clear_viscosity_overrides();

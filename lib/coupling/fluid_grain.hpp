@@ -89,6 +89,16 @@ class FluidGrainCoupling {
     Vec3 lever;     // cell centre - grain centre (m)
     double share;   // this grain's share of the cell's applied force
   };
+  struct DragGrain {  // a drag-coupled grain between the two passes of prepare()
+    int grain, n;
+    std::int64_t cell[8];
+    double w[8];
+    double beta;     // drag coefficient after the per-grain cap (N s/m)
+    Vec3 u_rel;      // fluid minus grain velocity (m/s)
+  };
+  std::vector<DragGrain> drag_;
+  std::vector<double> cell_load_;      // per lattice cell: summed drag load of this call (0 elsewhere)
+  std::vector<std::int64_t> loaded_;   // cells with a non-zero cell_load_
   std::vector<std::int64_t> forced_;   // cells given a force density
   std::vector<PendingCell> pending_;   // this call's force densities
   std::vector<Target> targets_;        // this call's velocity targets, sorted by cell

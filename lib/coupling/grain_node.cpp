@@ -1,5 +1,7 @@
 #include "coupling/grain_node.hpp"
 
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,6 +51,10 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
     const double p[3] = {nv.x[i], nv.y[i], nv.z[i]};
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
   }
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || hi[k] - lo[k] > 1e4)
+      throw NumericalError("shell", "barrier nodes non-finite or scattered over more than 10 km (axis " +
+                                        std::to_string(k) + ") in the grain-barrier contact");
   int dim[3];
   for (int k = 0; k < 3; ++k) {
     lo[k] -= cell_m_;
@@ -99,7 +105,19 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
             // Velocity of the grain's material point at the node, relative to the node.
             const Vec3 vrel = g.v[gi] + g.w[gi].cross(xn - xg) - vn;
             const double xi_rate = -vrel.dot(nrm);  // > 0 while approaching
-            const double Fn = dem::hertz_brilliantov_normal(xi, xi_rate, r, p_.E_star_Pa, p_.A_s);
+            // Damping of the contact at most critical for the pair {grain, node}: the dashpot
+            // c = (4/3) E* sqrt(R xi) A of Eq. 2.6 is made for grain pairs; against a node of a
+            // few grams (the 0.2 kg/m^2 paper net at 0.3 m spacing: 15 g) it is ~30 times the
+            // critical 2 sqrt(k m*), k = 2 E* sqrt(R xi), and drives the node unstable at any
+            // practical step. Above critical the contact acts as a rigid link anyway.
+            double A = p_.A_s;
+            if (nv.m && nv.m[nd] > 0 && A > 0) {
+              const double m_star = g.m[gi] * nv.m[nd] / (g.m[gi] + nv.m[nd]);
+              const double s_rxi = std::sqrt(r * xi);
+              const double c_crit = 2.0 * std::sqrt(2.0 * p_.E_star_Pa * s_rxi * m_star);
+              A = std::min(A, c_crit / ((4.0 / 3.0) * p_.E_star_Pa * s_rxi));
+            }
+            const double Fn = dem::hertz_brilliantov_normal(xi, xi_rate, r, p_.E_star_Pa, A);
             Vec3 F = Fn * nrm;  // on the grain
             if (p_.tangential && Fn > 0) {
               const Vec3 vt = vrel - vrel.dot(nrm) * nrm;

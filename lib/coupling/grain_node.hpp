@@ -38,6 +38,7 @@ struct NodeView {
   const double *x = nullptr, *y = nullptr, *z = nullptr;
   const double *vx = nullptr, *vy = nullptr, *vz = nullptr;  ///< null: nodes at rest
   const double *nx = nullptr, *ny = nullptr, *nz = nullptr;
+  const double* m = nullptr;  ///< lumped node masses (kg); null: nodes infinitely heavy (rigid)
 };
 
 /// Sums over the contacts of one call.

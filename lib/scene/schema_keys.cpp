@@ -299,10 +299,12 @@ void define_scene_schema(Schema& S) {
   key("numerics.dem_dt_factor", T::real).gt(0).le(0.5).derived("numerics.quality")
       .doc("DEM step as a fraction of the Hertz contact time at the expected speed (also bounded "
            "by the Rayleigh step).").SET(numerics.dem_dt_factor);
-  key("numerics.shell_integrator", T::string).def(std::string("central_difference"))
-      .one_of({"central_difference", "newmark"})
-      .doc("Shell time integration: explicit central difference with automatic sub-steps, or "
-           "implicit Newmark average acceleration.").SET(numerics.shell_integrator);
+  key("numerics.shell_integrator", T::string).def(std::string("auto"))
+      .one_of({"auto", "central_difference", "generalized_alpha", "newmark"})
+      .doc("Shell time integration: auto (explicit while it needs few "
+           "sub-steps per coupled step, implicit generalised-alpha otherwise; docs/shell.md), "
+           "central_difference (explicit, automatic sub-steps), generalized_alpha (implicit, damps "
+           "unresolved high modes) or newmark (implicit average acceleration).").SET(numerics.shell_integrator);
   key("numerics.end_time", T::real, "s").def(20.0).gt(0).le(1e4)
       .doc("Cap on simulated time (SPEC Sec. 3: 20 s).").SET(numerics.end_time_s);
   key("numerics.early_stop", T::boolean).def(true)

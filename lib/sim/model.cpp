@@ -349,6 +349,9 @@ Model build_model(const scene::Scene& s, const scene::Catalog& catalog, int thre
   }
   m.plan.push_back(fmt("time step: outer %.4g s, DEM %.4g s x %.0f sub-steps", m.dt_outer_s, m.dt_dem_s, m.n_sub) +
                    (m.fluid ? " (outer = fluid step)" : " (no fluid: outer = 1 ms or 50 DEM steps)"));
+  if (m.shell && m.grains)
+    m.plan.push_back("barrier: shell at rest until the first grain contact, then one shell step (" +
+                     s.numerics.shell_integrator + ") per DEM sub-step with that sub-step's contact forces");
   for (const auto& line : m.plan) log::info("plan: ", line);
   return m;
 }

@@ -32,6 +32,10 @@ struct State {
   double t = 0;
   double F_point_scale = 1;                 // ramp factor of barrier loads
   int point_node = -1;
+  bool point_node_loaded = false;           // the scene puts a point force on point_node
+  bool barrier_in_contact = false;          // grains have touched the shell: lockstep from now on
+  int shell_steps_per_dem = 1;              // shell steps per DEM step once in contact
+  std::vector<Vec3> f0, t0;                 // grain external forces before the contact sub-cycle
 };
 
 int n_barrier_nodes(const Model& m) {
@@ -45,6 +49,7 @@ coupling::NodeView barrier_nodes(Model& m, State& s) {
     auto& sh = *m.shell;
     v.x = sh.x_m.data(), v.y = sh.y_m.data(), v.z = sh.z_m.data();
     v.vx = sh.vx_m_s.data(), v.vy = sh.vy_m_s.data(), v.vz = sh.vz_m_s.data();
+    v.m = sh.mass_kg().data();
   } else {
     v.x = m.rigid_x.data(), v.y = m.rigid_y.data(), v.z = m.rigid_z.data();
   }
@@ -53,29 +58,13 @@ coupling::NodeView barrier_nodes(Model& m, State& s) {
   return v;
 }
 
-// One DEM sub-step: fluid forces held, barrier contacts at the frozen barrier nodes.
-void grains_substep(Model& m, State& s, const coupling::NodeView& nodes) {
-  auto& G = m.grains->grains();
-  m.grains->clear_external();
-  if (!s.Ff.empty())
-    for (size_t i = 0; i < G.size(); ++i) G.f_ext[i] = s.Ff[i], G.t_ext[i] = s.Tf[i];
-  if (m.grain_node) {
-    ScopedTimer tm("coupling.grain_barrier");
-    const auto tot = m.grain_node->apply(G, nodes, m.dt_dem_s, s.nfx.data(), s.nfy.data(), s.nfz.data());
-    s.impulse += m.dt_dem_s * tot.force_on_barrier_N;
-    s.impulse_normal += m.dt_dem_s * tot.normal_force_N;
-    s.max_overlap_barrier = std::max(s.max_overlap_barrier, tot.max_overlap_over_radius);
-  }
-  ScopedTimer tm("dem");
-  m.grains->step(m.dt_dem_s);
-}
-
-// Loads on the shell for the next barrier step: mean grain force over the sub-steps, plus the
-// scene's pressure and point force (ramped).
-void load_barrier(Model& m, State& s) {
+// Loads on the shell for its next step: the grain forces summed in nf* divided by `per`
+// (the number of sub-steps they were summed over), plus the scene's pressure and point force
+// (ramped). Clears the sums.
+void load_barrier(Model& m, State& s, int per) {
   auto& sh = *m.shell;
   const int n = sh.n_nodes();
-  const double inv = 1.0 / m.n_sub;
+  const double inv = 1.0 / per;
   for (int i = 0; i < n; ++i) {
     sh.fx_ext_N[i] = s.nfx[i] * inv, sh.fy_ext_N[i] = s.nfy[i] * inv, sh.fz_ext_N[i] = s.nfz[i] * inv;
     s.nfx[i] = s.nfy[i] = s.nfz[i] = 0.0;
@@ -90,20 +79,85 @@ void load_barrier(Model& m, State& s) {
   }
 }
 
+// One DEM sub-step: fluid forces held, barrier contacts at the barrier nodes as they are.
+// With `shell_steps` > 0 the grain-shell contact is sub-cycled: the contacts are evaluated and
+// the shell stepped `shell_steps` times within the DEM step (grains held), and the grains get the
+// mean contact force. Returns true when any grain touched the barrier.
+bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_steps) {
+  auto& G = m.grains->grains();
+  m.grains->clear_external();
+  if (!s.Ff.empty())
+    for (size_t i = 0; i < G.size(); ++i) G.f_ext[i] = s.Ff[i], G.t_ext[i] = s.Tf[i];
+  bool touched = false;
+  if (m.grain_node) {
+    ScopedTimer tm("coupling.grain_barrier");
+    const int n = std::max(1, shell_steps);
+    const double h = m.dt_dem_s / n;
+    if (n > 1) s.f0 = G.f_ext, s.t0 = G.t_ext;
+    for (int j = 0; j < n; ++j) {
+      const auto tot = m.grain_node->apply(G, nodes, h, s.nfx.data(), s.nfy.data(), s.nfz.data());
+      s.impulse += h * tot.force_on_barrier_N;
+      s.impulse_normal += h * tot.normal_force_N;
+      s.max_overlap_barrier = std::max(s.max_overlap_barrier, tot.max_overlap_over_radius);
+      touched |= tot.force_on_barrier_N.squaredNorm() > 0;
+      if (shell_steps > 0) {
+        load_barrier(m, s, 1);
+        { ScopedTimer ts("shell"); m.shell->advance(h); }
+        nodes = barrier_nodes(m, s);
+      }
+    }
+    if (n > 1)
+      for (size_t i = 0; i < G.size(); ++i) {
+        G.f_ext[i] = s.f0[i] + (G.f_ext[i] - s.f0[i]) / n;
+        G.t_ext[i] = s.t0[i] + (G.t_ext[i] - s.t0[i]) / n;
+      }
+  }
+  ScopedTimer tm("dem");
+  m.grains->step(m.dt_dem_s);
+  return touched;
+}
+
 // The coupled step (paper Fig. 1): fluid forces on grains, fluid step, grain sub-steps with
-// wall and barrier contacts, barrier step with the averaged contact forces.
+// wall and barrier contacts, barrier steps.
+//
+// Grain-shell contact is sub-cycled: once grains have touched the net, every DEM sub-step
+// evaluates the grain-node contacts and steps the shell n times at the shell's explicit step
+// (grains held within the DEM step, which get the mean contact force), so each node sees the
+// contact force of its own position. Holding the nodes still over a whole fluid step and then
+// applying the mean force (a staggered scheme; 15 g nodes of the 0.2 kg/m^2 paper net against
+// 15-230 kg grains) diverged at first impact: the wet and the dry draft standard case both stopped
+// within 0.02 s of first contact (exit 3 at t = 1.45-1.49 s) with the explicit and with the
+// implicit shell; so did one shell step per DEM step (omega dt = 2.4 for a grain-node contact).
+// Before the first contact (and for a barrier with no grains) the shell takes one step per outer
+// step; while it is at rest and unloaded it is not stepped at all.
 void outer_step(Model& m, State& s) {
   // Fluid-grain exchange in two halves: targets and drag set before the fluid step, the forces
   // the fluid actually received read back after it (the reaction is known only then).
   if (m.fluid_grain) { ScopedTimer tm("coupling.fluid_grain"); m.fluid_grain->prepare(m.grains->grains()); }
   if (m.fluid) { ScopedTimer tm("lbm"); m.fluid->step(); }
   if (m.fluid_grain) { ScopedTimer tm("coupling.fluid_grain"); m.fluid_grain->collect(m.grains->grains(), s.Ff, s.Tf); }
+  const bool scene_loads = m.scene.loads.pressure_Pa != 0 || s.point_node_loaded;
   if (m.grains) {
-    const coupling::NodeView nodes = m.grain_node ? barrier_nodes(m, s) : coupling::NodeView{};
-    for (int k = 0; k < m.n_sub; ++k) grains_substep(m, s, nodes);
+    coupling::NodeView nodes = m.grain_node ? barrier_nodes(m, s) : coupling::NodeView{};
+    for (int k = 0; k < m.n_sub; ++k) {
+      const int shell_steps = m.shell && s.barrier_in_contact ? s.shell_steps_per_dem : 0;
+      const bool touched = grains_substep(m, s, nodes, shell_steps);
+      if (m.shell && touched && !s.barrier_in_contact) {
+        // First contact: from now on the shell moves with the grains. The contact between a
+        // grain and a node of a few grams is far stiffer (relative to the node's mass) than
+        // grain-grain contacts, so the shell steps at its own explicit step inside each DEM step.
+        s.barrier_in_contact = true;
+        const double h = m.shell->stable_dt_s();
+        s.shell_steps_per_dem = std::clamp(static_cast<int>(std::ceil(m.dt_dem_s / h - 1e-9)), 1, 256);
+        log::info("coupling: first grain-barrier contact at t = ", s.t, " s: the shell now takes ",
+                  s.shell_steps_per_dem, " step(s) of ", m.dt_dem_s / s.shell_steps_per_dem,
+                  " s per DEM step, grain-node contacts evaluated at each");
+        for (int i = 0; i < static_cast<int>(s.nfx.size()); ++i) s.nfx[i] = s.nfy[i] = s.nfz[i] = 0.0;
+      }
+    }
   }
-  if (m.shell) {
-    load_barrier(m, s);
+  if (m.shell && !s.barrier_in_contact && (scene_loads || !m.grains)) {
+    load_barrier(m, s, m.n_sub);
     ScopedTimer tm("shell");
     m.shell->advance(m.dt_outer_s);
   }
@@ -138,6 +192,8 @@ io::Result run(Model& m, const RunOptions& opt) {
       const double d = std::hypot(M.Y_m[i] - cy, M.Z_m[i] - cz);
       if (d < best) best = d, s.point_node = i;
     }
+    const auto& P = sc.loads.point_force_N;
+    s.point_node_loaded = P[0] != 0 || P[1] != 0 || P[2] != 0;
   }
   io::Result res;
   Recorder rec(m, res);

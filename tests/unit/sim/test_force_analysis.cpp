@@ -34,7 +34,9 @@ TEST(Smoothing, TransferFunctionAtDesignPeriod) {
     const double s = 2 * std::sin(M_PI * h / T), lam = 1 / std::pow(s, 4);
     const double theory = 1 / (1 + lam * std::pow(2 * std::sin(M_PI * h / period), 4));
     EXPECT_NEAR(gain, theory, 1e-3) << "period " << period;
-    if (period == T) EXPECT_NEAR(gain, 0.5, 1e-3);
+    if (period == T) {
+      EXPECT_NEAR(gain, 0.5, 1e-3);
+    }
   }
 }
 
