@@ -21,6 +21,7 @@ INTEGRATORS=${INTEGRATORS:-"gear verlet"}
 command -v liggghts >/dev/null || { echo "liggghts not found (apt-get install liggghts)"; exit 2; }
 [ -x "$BD_BIN" ] || { echo "barrierdesign not found at $BD_BIN (set BD_BIN)"; exit 2; }
 [ -f "$PEER_DIR/chute.in" ] || { echo "peer inputs not found in $PEER_DIR (set PEER_DIR)"; exit 2; }
+PEER_DIR=$(cd "$PEER_DIR" && pwd)  # absolute: the runs below happen in a scratch folder
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 cp "$PEER_DIR"/* "$WORK"/
@@ -37,14 +38,14 @@ for rep in $(seq 1 "$REPEATS"); do
     t=$(grep "Loop time" lig1.log | awk '{print $4}'); echo "$case liggghts 1 $t" >> "$OUT"
     echo "$case liggghts cpu1 $(awk '{print $1 + $2}' cpu.txt)" >> "$OUT"
     for integ in $INTEGRATORS; do
-      /usr/bin/time -f "%U %S" -o cpu.txt "$BD_BIN" bench dem --case $case --integrator $integ --threads 1 --steps "$STEPS" --repeats 1 --json 2>/dev/null \
+      /usr/bin/time -f "%U %S" -o cpu.txt "$BD_BIN" bench dem --case $case --integrator $integ --threads 1 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json 2>/dev/null \
         | python3 -c "import json,sys; r=json.load(sys.stdin)['results'][0]; print('$case ours-$integ 1', r['wall_s_median'])" >> "$OUT"
       echo "$case ours-$integ cpu1 $(awk '{print $1 + $2}' cpu.txt)" >> "$OUT"
     done
     mpirun --allow-run-as-root --oversubscribe -np 2 liggghts -in $IN $GRID -var nsteps "$STEPS" -log lig2.log > /dev/null 2>&1
     t=$(grep "Loop time" lig2.log | awk '{print $4}'); echo "$case liggghts 2 $t" >> "$OUT"
     for integ in $INTEGRATORS; do
-      "$BD_BIN" bench dem --case $case --integrator $integ --threads 2 --steps "$STEPS" --repeats 1 --json 2>/dev/null \
+      "$BD_BIN" bench dem --case $case --integrator $integ --threads 2 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json 2>/dev/null \
         | python3 -c "import json,sys; r=json.load(sys.stdin)['results'][0]; print('$case ours-$integ 2', r['wall_s_median'])" >> "$OUT"
     done
   done
