@@ -55,8 +55,14 @@ void Lattice<T>::collide_brick_fast(int b) {
 #pragma omp simd
           for (int v = 0; v < BX; ++v) f[q][v] = p[v];
         }
-        collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr,
-                           fo ? fo + 3 * c0 : nullptr, to ? to + c0 : nullptr);
+        // Without coupling fields the call passes literal nulls, so the compiler drops those
+        // branches from the vectorised loops (with runtime pointers the instruction count of
+        // the periodic box doubled, callgrind).
+        if (fo || to)
+          collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr,
+                             fo ? fo + 3 * c0 : nullptr, to ? to + c0 : nullptr);
+        else
+          collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr);
         for (int q = 0; q < Q; ++q) {
           T* __restrict p = d + q * n + c0;
 #pragma omp simd
