@@ -121,6 +121,11 @@ ReportModel build_model(const io::Result& r, const std::string& dir) {
   } else {
     m.verdict_text = "No verdict: the result holds no utilisation.";
   }
+  // A run cut off before the load settled (end-time cap or --end-time) has no stationary force:
+  // say so next to the verdict, which then rests on the peak and the demand seen so far.
+  if (U.has("settled") && U.get("settled", 1) == 0 && U.has("simulated_time_s"))
+    m.verdict_text += " The run ended at t = " + fmt_number(U.get("simulated_time_s", NAN), 3) +
+                      " s before the load settled: F_S is the mean of its last part, not a stationary value.";
   if (m.synthetic) m.verdict_text = "SYNTHETIC DATA, not a simulation. " + m.verdict_text;
 
   const double FT = r.meta.load_case.get_any({"static_load_FT_N", "F_T_N"}, U.get_any({"static_load_FT_N", "F_T_N"}, NAN));
