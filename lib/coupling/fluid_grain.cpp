@@ -59,7 +59,7 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
                 bk = static_cast<int>(std::floor(gz));
       const double ax = gx - bi, ay = gy - bj, az = gz - bk;
       std::array<std::int64_t, 8> cells;
-      std::array<double, 8> wts;
+      std::array<double, 8> wts, rhos;
       int nk = 0;
       double w_open = 0, phi = 0, w_fluid = 0;
       for (int corner = 0; corner < 8; ++corner) {
@@ -84,7 +84,8 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       for (int q = 0; q < nk; ++q) {
         wts[q] /= w_fluid;
         uf += wts[q] * fluid_.velocity_m_s(cells[q]);
-        rho += wts[q] * fluid_.density_kg_m3(cells[q]);
+        rhos[q] = fluid_.density_kg_m3(cells[q]);
+        rho += wts[q] * rhos[q];
         sum_w2 += wts[q] * wts[q];
       }
       if (!(rho > 0)) rho = u.rho0_kg_m3();
@@ -102,14 +103,15 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       const double m_g = g.m[gi], m_f = rho * V_cell / sum_w2;
       const double m_red = m_g * m_f / (m_g + m_f);
       const double beta_cap = m_red / u.dt_s();
-      if (beta > beta_cap) beta = beta_cap, ++counts_.n_drag_capped;
       DragGrain dg;
+      dg.capped = beta > beta_cap;
+      if (dg.capped) beta = beta_cap;
       dg.grain = gi, dg.n = nk, dg.beta = beta, dg.u_rel = u_rel;
       for (int q = 0; q < nk; ++q) {
         dg.cell[q] = cells[q], dg.w[q] = wts[q];
         if (cell_load_[cells[q]] == 0) loaded_.push_back(cells[q]);
         // fraction of the cell's own fluid velocity the drag on it removes per step
-        cell_load_[cells[q]] += wts[q] * beta * u.dt_s() / (fluid_.density_kg_m3(cells[q]) * V_cell);
+        cell_load_[cells[q]] += wts[q] * beta * u.dt_s() / (rhos[q] * V_cell);
       }
       drag_.push_back(dg);
       if (p_.buoyancy) F_fixed_[gi] -= u.rho0_kg_m3() * V * phi * g_;
@@ -152,7 +154,7 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
   for (const auto& dg : drag_) {
     double Lmax = 1.0;
     for (int q = 0; q < dg.n; ++q) Lmax = std::max(Lmax, cell_load_[dg.cell[q]]);
-    if (Lmax > 1.0) ++counts_.n_drag_capped;
+    if (dg.capped || Lmax > 1.0) ++counts_.n_drag_capped;
     const Vec3 Fd = (dg.beta / Lmax) * dg.u_rel;
     F_fixed_[dg.grain] += Fd;
     for (int q = 0; q < dg.n; ++q) pending_.push_back({dg.cell[q], -dg.w[q] * Fd / V_cell, false});

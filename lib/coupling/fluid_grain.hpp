@@ -94,6 +94,7 @@ class FluidGrainCoupling {
     std::int64_t cell[8];
     double w[8];
     double beta;     // drag coefficient after the per-grain cap (N s/m)
+    bool capped;     // the per-grain cap acted
     Vec3 u_rel;      // fluid minus grain velocity (m/s)
   };
   std::vector<DragGrain> drag_;

@@ -30,10 +30,9 @@ struct State {
   double impulse_normal = 0, impulse_t = 0;  // normal impulse, time it covers
   double max_overlap_barrier = 0;
   double t = 0;
-  double F_point_scale = 1;                 // ramp factor of barrier loads
   int point_node = -1;
   bool point_node_loaded = false;           // the scene puts a point force on point_node
-  bool barrier_in_contact = false;          // grains have touched the shell: lockstep from now on
+  bool barrier_in_contact = false;          // grains have touched the shell: contact sub-cycled from now on
   int shell_steps_per_dem = 1;              // shell steps per DEM step once in contact
   std::vector<Vec3> f0, t0;                 // grain external forces before the contact sub-cycle
 };
