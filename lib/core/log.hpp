@@ -17,6 +17,18 @@ void set_sink(std::function<void(Level, const std::string&)> sink);
 void reset_sink();
 void write(Level level, const std::string& message);
 
+/// Sets the level for its lifetime and restores the previous one (tests silence set-up logs).
+class ScopedLevel {
+ public:
+  explicit ScopedLevel(Level lv = Level::warn) : old_(level()) { set_level(lv); }
+  ~ScopedLevel() { set_level(old_); }
+  ScopedLevel(const ScopedLevel&) = delete;
+  ScopedLevel& operator=(const ScopedLevel&) = delete;
+
+ private:
+  Level old_;
+};
+
 template <class... Args>
 std::string cat(const Args&... args) {
   std::ostringstream os;

@@ -27,10 +27,7 @@ ShellConfig config(const std::string& shape, double spacing) {
   c.material.E_Pa = 1e9;
   return c;
 }
-struct Quiet {
-  Quiet() { log::set_level(log::Level::warn); }
-  ~Quiet() { log::set_level(log::Level::info); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 double reference_area(const Shell& s) {
   // Sum over elements of the flat triangle areas.
   double a = 0;

@@ -71,10 +71,6 @@ inline int run_to_steady(Solver& s, double tol, int every, int max_steps) {
 }
 
 /// Quiet logger for the duration of a test.
-struct Quiet {
-  bd::log::Level old = bd::log::level();
-  Quiet() { bd::log::set_level(bd::log::Level::warn); }
-  ~Quiet() { bd::log::set_level(old); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 
 }  // namespace lbmtest

@@ -29,10 +29,7 @@ using namespace bd;
 using namespace bd::shell;
 
 namespace implicit_case {
-struct Quiet {
-  Quiet() { log::set_level(log::Level::warn); }
-  ~Quiet() { log::set_level(log::Level::info); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 
 constexpr double kRamp = 0.1, kDtOuter = 1.86e-3;
 

@@ -13,10 +13,7 @@ using namespace bd;
 using namespace bd::shell;
 
 namespace {
-struct Quiet {
-  Quiet() { log::set_level(log::Level::warn); }
-  ~Quiet() { log::set_level(log::Level::info); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 
 ShellConfig plate(int n, const std::string& integrator, double thickness_m = 0.01) {
   ShellConfig c;

@@ -14,10 +14,7 @@ using namespace bd;
 using namespace bd::shell;
 
 namespace {
-struct Quiet {
-  Quiet() { log::set_level(log::Level::warn); }
-  ~Quiet() { log::set_level(log::Level::info); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 
 double hencky_centre_deflection(double spacing) {
   const double a = 1.0, h = 1e-3, E = 1e9, q = 3400.0;

@@ -12,10 +12,7 @@ using namespace bd;
 using namespace bd::shell;
 
 namespace {
-struct Quiet {
-  Quiet() { log::set_level(log::Level::warn); }
-  ~Quiet() { log::set_level(log::Level::info); }
-};
+using Quiet = bd::log::ScopedLevel;  // warnings and errors only while alive
 
 /// Centre deflection (limit surface) of a pinned a x a plate with n x n cells under pressure q.
 double plate_centre_deflection(int n, double a, double q, double E, double h, double nu) {
