@@ -75,6 +75,7 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       const double ax = gx - bi, ay = gy - bj, az = gz - bk;
       std::array<std::int64_t, 8> cells;
       std::array<double, 8> wts, rhos, fills;
+      std::array<Vec3, 8> vels;
       int nk = 0;
       double w_open = 0, phi = 0, w_fluid = 0;
       for (int corner = 0; corner < 8; ++corner) {
@@ -83,13 +84,14 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
         if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2]) continue;
         const double w = (di ? ax : 1 - ax) * (dj ? ay : 1 - ay) * (dk ? az : 1 - az);
         const std::int64_t c = fluid_.cell(i, j, k);
-        const auto type = fluid_.cell_type(c);
+        const auto cs = fluid_.sample(c);  // type, fill, density and velocity from one read
+        const auto type = cs.type;
         if (type == lbm::CellType::solid || type == lbm::CellType::outside) continue;
         w_open += w;
-        const double f = fluid_.fill(c);
+        const double f = cs.fill;
         phi += w * f;
         if (type == lbm::CellType::gas || f <= 0) continue;
-        cells[nk] = c, wts[nk] = w, fills[nk] = f, ++nk;
+        cells[nk] = c, wts[nk] = w, fills[nk] = f, rhos[nk] = cs.density_kg_m3, vels[nk] = cs.velocity_m_s, ++nk;
         w_fluid += w;
       }
       if (nk == 0 || w_open <= 0 || w_fluid <= 0) continue;
@@ -98,8 +100,7 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       double rho = 0, sum_w2 = 0;
       for (int q = 0; q < nk; ++q) {
         wts[q] /= w_fluid;
-        uf += wts[q] * fluid_.velocity_m_s(cells[q]);
-        rhos[q] = fluid_.density_kg_m3(cells[q]);
+        uf += wts[q] * vels[q];
         rho += wts[q] * rhos[q];
         sum_w2 += wts[q] * wts[q];
       }

@@ -11,8 +11,21 @@
 namespace bd::coupling {
 
 GrainNodeContact::GrainNodeContact(int n_nodes, double r_max_m, GrainNodeParams p)
-    : p_(p), cell_m_(std::max(r_max_m, 1e-6)), slots_(n_nodes), node_cell_(n_nodes), k_node_(n_nodes, 0.0) {
+    : p_(p), cell_m_(std::max(r_max_m, 1e-6)), slots_(n_nodes), node_cell_(n_nodes),
+      // A twentieth of the largest radius: the nodes of the paper net move that far (12 mm) in
+      // about 1 ms at impact speeds, i.e. one search per tens of shell sub-steps.
+      skin_m_(0.05 * std::max(r_max_m, 1e-6)), xs_(n_nodes), ys_(n_nodes), zs_(n_nodes), k_node_(n_nodes, 0.0) {
   k_touched_.reserve(n_nodes);
+}
+
+bool GrainNodeContact::nodes_left_skin(const NodeView& nv) const {
+  const double s2 = skin_m_ * skin_m_;
+  bool out = false;
+  for (int i = 0; i < nv.n; ++i) {
+    const double dx = nv.x[i] - xs_[i], dy = nv.y[i] - ys_[i], dz = nv.z[i] - zs_[i];
+    out |= !(dx * dx + dy * dy + dz * dz < s2);  // NaN positions also force a search
+  }
+  return out;
 }
 
 int GrainNodeContact::n_springs() const {
@@ -39,12 +52,10 @@ GrainNodeContact::Slot* GrainNodeContact::find_or_make(int node, int grain) {
   return free_slot;
 }
 
-GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, double dt, double* fx,
-                                        double* fy, double* fz) {
-  GrainNodeTotals tot;
-  ++stamp_;
+void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
+  ++n_searches_;
+  cand_.clear();
   const int n = nv.n;
-  if (n == 0) return tot;
   // Bounding box of the nodes, grown by one cell.
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
@@ -52,6 +63,7 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
   for (int i = 0; i < n; ++i) {
     const double p[3] = {nv.x[i], nv.y[i], nv.z[i]};
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    xs_[i] = nv.x[i], ys_[i] = nv.y[i], zs_[i] = nv.z[i];
   }
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || hi[k] - lo[k] > 1e4)
@@ -80,7 +92,7 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
   for (int gi = 0; gi < ng; ++gi) {
     if (!g.active[gi]) continue;
     const Vec3& xg = g.x[gi];
-    const double r = g.r[gi];
+    const double r = g.r[gi] + skin_m_;  // search radius
     if (xg.x() + r < lo[0] + cell_m_ || xg.x() - r > hi[0] || xg.y() + r < lo[1] + cell_m_ ||
         xg.y() - r > hi[1] || xg.z() + r < lo[2] + cell_m_ || xg.z() - r > hi[2])
       continue;
@@ -96,67 +108,85 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
           const long c = (static_cast<long>(k) * dim[1] + j) * dim[0] + i;
           for (int q = cell_start_[c]; q < cell_start_[c + 1]; ++q) {
             const int nd = cell_nodes_[q];
-            const Vec3 xn(nv.x[nd], nv.y[nd], nv.z[nd]);
-            const Vec3 d = xg - xn;  // node -> grain centre
-            const double dist2 = d.squaredNorm();
-            if (dist2 >= r * r || dist2 == 0.0) continue;
-            const double dist = std::sqrt(dist2);
-            const Vec3 nrm = d / dist;  // normal on the grain, pointing away from the node
-            const double xi = r - dist;  // Eq. 3.5
-            const Vec3 vn = nv.vx ? Vec3(nv.vx[nd], nv.vy[nd], nv.vz[nd]) : Vec3::Zero();
-            // Velocity of the grain's material point at the node, relative to the node.
-            const Vec3 vrel = g.v[gi] + g.w[gi].cross(xn - xg) - vn;
-            const double xi_rate = -vrel.dot(nrm);  // > 0 while approaching
-            // Damping of the contact at most critical for the pair {grain, node}: the dashpot
-            // c = (4/3) E* sqrt(R xi) A of Eq. 2.6 is made for grain pairs; against a node of a
-            // few grams (the 0.2 kg/m^2 paper net at 0.3 m spacing: 15 g) it is ~30 times the
-            // critical 2 sqrt(k m*), k = 2 E* sqrt(R xi), and drives the node unstable at any
-            // practical step. Above critical the contact acts as a rigid link anyway.
-            double A = p_.A_s;
-            const double s_rxi = std::sqrt(r * xi);
-            if (nv.m && nv.m[nd] > 0) {
-              const double m_star = g.m[gi] * nv.m[nd] / (g.m[gi] + nv.m[nd]);
-              const double k_n = 2.0 * p_.E_star_Pa * s_rxi;
-              const double c_crit = 2.0 * std::sqrt(k_n * m_star);
-              if (A > 0) A = std::min(A, c_crit / ((4.0 / 3.0) * p_.E_star_Pa * s_rxi));
-              // Stability of this contact for the node's explicit step (central difference with
-              // a dashpot of damping ratio zeta: omega h <= 2 (sqrt(1 + zeta^2) - zeta)).
-              const double k_t = p_.tangential ? (p_.trap_stiffness_N_m >= 0 ? p_.trap_stiffness_N_m
-                                                                             : dem::mindlin_tangential_stiffness(xi, r, p_.G_star_Pa))
-                                               : 0.0;
-              const double omega = std::sqrt(std::max(k_n, k_t) / m_star);
-              const double zeta = (4.0 / 3.0) * p_.E_star_Pa * s_rxi * A / c_crit;
-              tot.stable_dt_s = std::min(tot.stable_dt_s, 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega);
-              if (k_node_[nd] == 0.0) k_touched_.push_back(nd);
-              k_node_[nd] += std::max(k_n, k_t);
-            }
-            const double Fn = dem::hertz_brilliantov_normal(xi, xi_rate, r, p_.E_star_Pa, A);
-            Vec3 F = Fn * nrm;  // on the grain
-            if (p_.tangential && Fn > 0) {
-              const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
-              if (Slot* s = find_or_make(nd, gi)) {
-                s->stamp = stamp_;
-                const double kt = p_.trap_stiffness_N_m >= 0
-                                      ? p_.trap_stiffness_N_m
-                                      : dem::mindlin_tangential_stiffness(xi, r, p_.G_star_Pa);
-                const Vec3 Ft = dem::tangential_spring_coulomb(s->zeta, nrm, vt, dt, kt, 0.0, p_.mu, Fn, false);
-                if (s->zeta.norm() > p_.trap_release_m) {
-                  s->grain = -1;  // Sec. 3.2: the spring is removed at its limit elongation
-                } else {
-                  ++tot.n_trapped;
-                }
-                F += Ft;
-              }
-            }
-            g.f_ext[gi] += F;
-            g.t_ext[gi] += (xn - xg).cross(F);
-            if (fx) fx[nd] -= F.x(), fy[nd] -= F.y(), fz[nd] -= F.z();
-            tot.force_on_barrier_N -= F;
-            if (nv.nx) tot.normal_force_N -= F.x() * nv.nx[nd] + F.y() * nv.ny[nd] + F.z() * nv.nz[nd];
-            tot.max_overlap_over_radius = std::max(tot.max_overlap_over_radius, xi / r);
-            ++tot.n_contacts;
+            const double dx = xg.x() - nv.x[nd], dy = xg.y() - nv.y[nd], dz = xg.z() - nv.z[nd];
+            if (dx * dx + dy * dy + dz * dz < r * r) cand_.push_back({gi, nd});
           }
         }
+  }
+}
+
+GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, double dt, double* fx,
+                                        double* fy, double* fz, bool grains_moved) {
+  GrainNodeTotals tot;
+  ++stamp_;
+  if (nv.n == 0) return tot;
+  if (grains_moved || static_cast<int>(xs_.size()) != nv.n || nodes_left_skin(nv)) {
+    if (static_cast<int>(xs_.size()) != nv.n) xs_.resize(nv.n), ys_.resize(nv.n), zs_.resize(nv.n);
+    search(g, nv);
+  }
+  for (const auto& pr : cand_) {
+    const int gi = pr[0], nd = pr[1];
+    const Vec3& xg = g.x[gi];
+    const double r = g.r[gi];
+    const Vec3 xn(nv.x[nd], nv.y[nd], nv.z[nd]);
+    const Vec3 d = xg - xn;  // node -> grain centre
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= r * r || dist2 == 0.0) continue;
+    const double dist = std::sqrt(dist2);
+    const Vec3 nrm = d / dist;  // normal on the grain, pointing away from the node
+    const double xi = r - dist;  // Eq. 3.5
+    const Vec3 vn = nv.vx ? Vec3(nv.vx[nd], nv.vy[nd], nv.vz[nd]) : Vec3::Zero();
+    // Velocity of the grain's material point at the node, relative to the node.
+    const Vec3 vrel = g.v[gi] + g.w[gi].cross(xn - xg) - vn;
+    const double xi_rate = -vrel.dot(nrm);  // > 0 while approaching
+    // Damping of the contact at most critical for the pair {grain, node}: the dashpot
+    // c = (4/3) E* sqrt(R xi) A of Eq. 2.6 is made for grain pairs; against a node of a
+    // few grams (the 0.2 kg/m^2 paper net at 0.3 m spacing: 15 g) it is ~30 times the
+    // critical 2 sqrt(k m*), k = 2 E* sqrt(R xi), and drives the node unstable at any
+    // practical step. Above critical the contact acts as a rigid link anyway.
+    double A = p_.A_s;
+    const double s_rxi = std::sqrt(r * xi);
+    if (nv.m && nv.m[nd] > 0) {
+      const double m_star = g.m[gi] * nv.m[nd] / (g.m[gi] + nv.m[nd]);
+      const double k_n = 2.0 * p_.E_star_Pa * s_rxi;
+      const double c_crit = 2.0 * std::sqrt(k_n * m_star);
+      if (A > 0) A = std::min(A, c_crit / ((4.0 / 3.0) * p_.E_star_Pa * s_rxi));
+      // Stability of this contact for the node's explicit step (central difference with
+      // a dashpot of damping ratio zeta: omega h <= 2 (sqrt(1 + zeta^2) - zeta)).
+      const double k_t = p_.tangential ? (p_.trap_stiffness_N_m >= 0 ? p_.trap_stiffness_N_m
+                                                                     : dem::mindlin_tangential_stiffness(xi, r, p_.G_star_Pa))
+                                       : 0.0;
+      const double omega = std::sqrt(std::max(k_n, k_t) / m_star);
+      const double zeta = (4.0 / 3.0) * p_.E_star_Pa * s_rxi * A / c_crit;
+      tot.stable_dt_s = std::min(tot.stable_dt_s, 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega);
+      if (k_node_[nd] == 0.0) k_touched_.push_back(nd);
+      k_node_[nd] += std::max(k_n, k_t);
+    }
+    const double Fn = dem::hertz_brilliantov_normal(xi, xi_rate, r, p_.E_star_Pa, A);
+    Vec3 F = Fn * nrm;  // on the grain
+    if (p_.tangential && Fn > 0) {
+      const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
+      if (Slot* s = find_or_make(nd, gi)) {
+        s->stamp = stamp_;
+        const double kt = p_.trap_stiffness_N_m >= 0
+                              ? p_.trap_stiffness_N_m
+                              : dem::mindlin_tangential_stiffness(xi, r, p_.G_star_Pa);
+        const Vec3 Ft = dem::tangential_spring_coulomb(s->zeta, nrm, vt, dt, kt, 0.0, p_.mu, Fn, false);
+        if (s->zeta.norm() > p_.trap_release_m) {
+          s->grain = -1;  // Sec. 3.2: the spring is removed at its limit elongation
+        } else {
+          ++tot.n_trapped;
+        }
+        F += Ft;
+      }
+    }
+    g.f_ext[gi] += F;
+    g.t_ext[gi] += (xn - xg).cross(F);
+    if (fx) fx[nd] -= F.x(), fy[nd] -= F.y(), fz[nd] -= F.z();
+    tot.force_on_barrier_N -= F;
+    if (nv.nx) tot.normal_force_N -= F.x() * nv.nx[nd] + F.y() * nv.ny[nd] + F.z() * nv.nz[nd];
+    tot.max_overlap_over_radius = std::max(tot.max_overlap_over_radius, xi / r);
+    ++tot.n_contacts;
   }
   for (int nd : k_touched_) {
     tot.omega2_node_max = std::max(tot.omega2_node_max, k_node_[nd] / nv.m[nd]);

@@ -67,8 +67,19 @@ class GrainNodeContact {
   /// Evaluates every grain-node contact at the current state, integrates the trapping springs
   /// over dt_s, ADDS the grain forces/torques to g.f_ext / g.t_ext and the node forces to
   /// (fx, fy, fz) (may be null for a rigid barrier). No allocation after the first calls.
+  /// The pairs are searched among candidates found with a skin (see skin_m()): with
+  /// `grains_moved` true (the default) the candidates are searched again; false promises that the
+  /// grains have not moved since the last call (the shell sub-cycle holds them), and the
+  /// candidates are kept until some node has moved by the skin since they were found. The
+  /// candidates are listed in the order of the full search, so both give the same sums.
   GrainNodeTotals apply(dem::Grains& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
-                        double* fz);
+                        double* fz, bool grains_moved = true);
+
+  /// Skin of the candidate search (m): a node-grain pair farther apart than r + skin at the
+  /// search cannot touch before a node has moved by the skin.
+  double skin_m() const { return skin_m_; }
+  /// Candidate searches so far (for tests and diagnostics).
+  long n_searches() const { return n_searches_; }
 
   const GrainNodeParams& params() const { return p_; }
   /// Active springs (for tests and diagnostics).
@@ -89,6 +100,12 @@ class GrainNodeContact {
   std::vector<std::array<Slot, kSlots>> slots_;
   // Node hash grid (counting sort, rebuilt each call; storage reused).
   std::vector<int> cell_start_, cell_nodes_, node_cell_, cursor_;
+  void search(const dem::Grains& g, const NodeView& nv);
+  bool nodes_left_skin(const NodeView& nv) const;
+  double skin_m_;
+  long n_searches_ = 0;
+  std::vector<std::array<int, 2>> cand_;     ///< (grain, node) candidate pairs, search order
+  std::vector<double> xs_, ys_, zs_;         ///< node positions at the last search
   std::vector<double> k_node_;  ///< summed contact stiffness per node in this call (0 elsewhere)
   std::vector<int> k_touched_;  ///< nodes with a non-zero k_node_
 };

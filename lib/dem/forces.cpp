@@ -237,12 +237,31 @@ bool System::rebuild_in_region(int nthr) {
   return true;
 }
 
-void System::post_force_checks() {
+void System::post_force_checks(double dt) {
   force_rebuild_ = false;
   for (int q = 0; q < n_threads_; ++q)
     if (thr_bad_[q] >= 0)
       throw NumericalError("dem", "non-finite position of grain " + std::to_string(thr_bad_[q]) + " at t = " +
                                       std::to_string(t_s_) + " s");
+  // Travel per step (the grains' CFL number): the velocity of the predictor (Gear) or of the
+  // half kick (Verlet) times dt, against the radius.
+  double step2 = 0.0;
+  long step_i = -1;
+  for (int q = 0; q < n_threads_; ++q)
+    if (thr_step2_[q] > step2) {
+      step2 = thr_step2_[q];
+      step_i = thr_step_i_[q];
+    }
+  const double lim = cfg_.step_travel_limit;
+  if (!(step2 <= lim * lim)) {
+    const std::size_t i = std::size_t(step_i < 0 ? 0 : step_i);
+    throw NumericalError("dem", "grain " + std::to_string(step_i) + " (radius " + std::to_string(g_.r[i]) +
+                                    " m) moved " + std::to_string(std::sqrt(step2)) +
+                                    " radii in one step (speed " + std::to_string(g_.v[i].norm()) +
+                                    " m/s, dt " + std::to_string(dt) + " s) at t = " +
+                                    std::to_string(t_s_) + " s; limit " + std::to_string(lim) +
+                                    " radii per step: lower numerics.dem_dt_factor or check the forces");
+  }
   double maxov = 0.0;
   long nc = 0;
   for (int q = 0; q < n_threads_; ++q) {
@@ -262,6 +281,7 @@ void System::compute_forces(double dt_s) {
   if (!initialised_) initialise();
   const int nthr = n_threads_;
   std::fill(thr_bad_.begin(), thr_bad_.end(), -1);
+  std::fill(thr_step2_.begin(), thr_step2_.end(), 0.0);
   if (force_rebuild_) {
     nl_.build(g_.x, g_.r, g_.active, skin_m_);
     compute_splits();
@@ -269,7 +289,7 @@ void System::compute_forces(double dt_s) {
   }
 #pragma omp parallel num_threads(nthr)
   force_region_dispatch(dt_s, omp_get_thread_num(), nthr, Finish::none);
-  post_force_checks();
+  post_force_checks(dt_s);
 }
 
 }  // namespace bd::dem

@@ -45,8 +45,8 @@ void System::gear_step(double dt) {
 #pragma omp parallel num_threads(nthr)
   {
     const int tid = omp_get_thread_num();
-    double worst = 0.0;
-    long bad = -1;
+    double worst = 0.0, step2 = 0.0;
+    long bad = -1, step_i = -1;
     // predictor: Taylor expansion of every stored derivative, as flat double loops over the
     // 3n components (removed grains have all derivatives zero and stay put). `simd`: without it
     // GCC 12 does not vectorise this loop inside the outlined parallel region.
@@ -82,14 +82,21 @@ void System::gear_step(double dt) {
         const double d2 = (g.x[i] - xr[i]).squaredNorm();
         if (!(d2 <= 1e30)) bad = i;
         else worst = d2 > worst ? d2 : worst;
+        const double s2 = g.v[i].squaredNorm() * (h * h) / (g.r[i] * g.r[i]);
+        if (s2 > step2) {
+          step2 = s2;
+          step_i = i;
+        }
       }
     }
     thr_disp2_[tid] = worst;
     thr_bad_[tid] = bad;
+    thr_step2_[tid] = step2;
+    thr_step_i_[tid] = step_i;
 #pragma omp barrier
     if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::gear_correct);
   }
-  post_force_checks();
+  post_force_checks(dt);
 }
 
 void System::verlet_step(double dt) {
@@ -107,14 +114,19 @@ void System::verlet_step(double dt) {
 #pragma omp parallel num_threads(nthr)
   {
     const int tid = omp_get_thread_num();
-    double worst = 0.0;
-    long bad = -1;
+    double worst = 0.0, step2 = 0.0;
+    long bad = -1, step_i = -1;
 #pragma omp for schedule(static) nowait
     for (long i = 0; i < n; ++i) {
       if (!g.active[i]) continue;
       g.v[i] += (hh * g.inv_m[i]) * g.f[i];
       g.w[i] += (hh * g.inv_I[i]) * g.t[i];
       g.x[i] += dt * g.v[i];
+      const double s2 = g.v[i].squaredNorm() * (dt * dt) / (g.r[i] * g.r[i]);
+      if (s2 > step2) {
+        step2 = s2;
+        step_i = i;
+      }
       if (have_ref) {
         const double d2 = (g.x[i] - xr[i]).squaredNorm();
         if (!(d2 <= 1e30)) bad = i;
@@ -123,10 +135,12 @@ void System::verlet_step(double dt) {
     }
     thr_disp2_[tid] = worst;
     thr_bad_[tid] = bad;
+    thr_step2_[tid] = step2;
+    thr_step_i_[tid] = step_i;
 #pragma omp barrier
     if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::verlet_kick);
   }
-  post_force_checks();
+  post_force_checks(dt);
 }
 
 }  // namespace bd::dem

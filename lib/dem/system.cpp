@@ -153,6 +153,8 @@ void System::initialise() {
   thr_contacts_.assign(n_threads_, 0);
   thr_disp2_.assign(n_threads_, 0.0);
   thr_bad_.assign(n_threads_, -1);
+  thr_step2_.assign(n_threads_, 0.0);
+  thr_step_i_.assign(n_threads_, -1);
   wall_spring_.assign(walls_.size() * n, Vec3::Zero());
   inv_m3_.assign(3 * n, 0.0);
   inv_I3_.assign(3 * n, 0.0);

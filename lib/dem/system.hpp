@@ -41,6 +41,10 @@ struct Config {
   double r_ref_m = -1.0;
   /// Overlap/radius that raises NumericalError (overlap blow-up) [-].
   double overlap_blowup = 0.5;
+  /// Largest travel per step as a fraction of the radius (|v| dt / r) before the step is
+  /// reported as a numerical error: a grain moving half its radius per step can reach the
+  /// overlap blow-up limit in one step, unseen by the contact law.
+  double step_travel_limit = 0.5;
   int threads = 0;  ///< OpenMP threads for the DEM loops; 0: OpenMP default
 };
 
@@ -123,7 +127,7 @@ class System {
   void force_region(double dt, int tid, int nthr, Finish fin);
   void force_region_dispatch(double dt, int tid, int nthr, Finish fin);
   /// After a force evaluation: collects diagnostics, throws NumericalError on blow-up or NaN.
-  void post_force_checks();
+  void post_force_checks(double dt);
 
   Config cfg_;
   std::vector<Material> materials_;
@@ -138,6 +142,8 @@ class System {
   std::vector<long> thr_contacts_;
   std::vector<double> thr_disp2_;  // per-thread largest squared displacement since the build
   std::vector<long> thr_bad_;      // per-thread index of a non-finite position (-1: none)
+  std::vector<double> thr_step2_;  // per-thread largest (|v| dt / r)^2 of this step
+  std::vector<long> thr_step_i_;   // and the grain that has it
   std::vector<int> split_;         // balanced row ranges of the pair loop, one per thread
   // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
   // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.

@@ -95,10 +95,13 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
     ScopedTimer tm("coupling.grain_barrier");
     const int n = std::max(1, shell_steps);
     const double h = m.dt_dem_s / n;
+    if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
     if (n > 1) s.f0 = G.f_ext, s.t0 = G.t_ext;
     double h_contact = std::numeric_limits<double>::infinity(), omega2 = 0;
     for (int j = 0; j < n; ++j) {
-      const auto tot = m.grain_node->apply(G, nodes, h, s.nfx.data(), s.nfy.data(), s.nfz.data());
+      // The grains are held over the sub-cycle: the contact keeps its candidate pairs after the
+      // first sub-step (grain_node.hpp).
+      const auto tot = m.grain_node->apply(G, nodes, h, s.nfx.data(), s.nfy.data(), s.nfz.data(), j == 0);
       h_contact = std::min(h_contact, tot.stable_dt_s);
       omega2 = std::max(omega2, tot.omega2_node_max);
       s.impulse += h * tot.force_on_barrier_N;
@@ -108,7 +111,8 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
       if (shell_steps > 0) {
         load_barrier(m, s, 1);
         { ScopedTimer ts("shell"); m.shell->advance(h); }
-        nodes = barrier_nodes(m, s);
+        // The view points into the shell's arrays, so it follows the nodes; the node normals
+        // (only for the normal component of the barrier force) are refreshed once per DEM step.
       }
     }
     s.h_contact = h_contact, s.omega2_contact = omega2;

@@ -171,16 +171,24 @@ TEST(Watchdog, NanShellNodeNamesShell) {
   EXPECT_TRUE(has(e.cause(), "non-finite")) << e.cause();
 }
 
-// DEM step exceedance (the grains' CFL): a grain moving more than its radius in one step jumps
-// through contacts unseen. MISSING watchdog: lib/dem checks overlap and non-finite positions
-// but not the displacement per step against the radius, so this state runs on silently (the
-// grain tunnels through the barrier nodes and walls; measured: no error). Enable when lib/dem throws
-// NumericalError("dem", "... moved ... per step ...") for v dt > r (reported to the lead).
-TEST(Watchdog, DISABLED_GrainStepExceedanceNamesDem) {
+// DEM step exceedance (the grains' CFL): a grain moving a large part of its radius in one step
+// can jump deep into a contact unseen. lib/dem reports |v| dt > 0.5 r (dem::Config::
+// step_travel_limit: half a radius per step reaches the overlap blow-up limit 0.5 in one step).
+TEST(Watchdog, GrainStepExceedanceNamesDem) {
   log::ScopedLevel quiet(log::Level::warn);
   sim::Model m = model_of("catalogs/examples/grains_rigid_barrier.toml", {"grains.count=10"});
   auto& G = m.grains->grains();
   G.v[0] = Vec3(2.0 * G.r[0] / m.dt_dem_s, 0.0, 0.0);  // two radii per step
   const auto e = numerical_error_of([&] { m.grains->step(m.dt_dem_s); });
   EXPECT_EQ(e.module(), "dem");
+  EXPECT_TRUE(has(e.cause(), "radii in one step")) << e.cause();
+}
+
+// The same watchdog stays quiet below its limit: 0.3 radii per step is fast but legal.
+TEST(Watchdog, GrainStepBelowLimitRuns) {
+  log::ScopedLevel quiet(log::Level::warn);
+  sim::Model m = model_of("catalogs/examples/grains_rigid_barrier.toml", {"grains.count=10"});
+  auto& G = m.grains->grains();
+  G.v[0] = Vec3(0.3 * G.r[0] / m.dt_dem_s, 0.0, 0.0);
+  EXPECT_NO_THROW(m.grains->step(m.dt_dem_s));
 }

@@ -153,3 +153,45 @@ TEST(GrainNode, NodeNormalsOfFlatMesh) {
   coupling::node_normals(4, x, y, z, {{0, 1, 2}, {0, 2, 3}}, nx, ny, nz);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(nz[i], 1.0, 1e-15);
 }
+
+// The candidate pairs kept over a shell sub-cycle (apply with grains_moved = false) give the same
+// forces as a full search at every call, while nodes move by up to several skins: the sub-cycle
+// changes the work, not the answer. Reference: the full search; tolerance: exact (same pairs in
+// the same order, so the same floating-point sums).
+TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
+  dem::Material m;
+  m.E_Pa = 1e8;
+  dem::Config cfg;
+  cfg.threads = 1;
+  cfg.integrator = "verlet";
+  dem::System sys(cfg, {m});
+  const double r = 0.2;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) sys.add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+  sys.initialise();
+  for (size_t i = 0; i < sys.n_grains(); ++i) sys.grains().v[i] = Vec3(0.1 * i, -0.05, -0.2);
+  NodeGrid a(1.2, 0.1, 0.0), b(1.2, 0.1, 0.0);
+  const coupling::GrainNodeParams p = params_for(m, r);
+  coupling::GrainNodeContact full(a.view().n, r, p), held(b.view().n, r, p);
+  const int n = a.view().n;
+  std::vector<double> fa(3 * n), fb(3 * n);
+  auto& G = sys.grains();
+  for (int step = 0; step < 40; ++step) {
+    // Nodes rise towards the grains, 40 steps of 1.5 mm: 60 mm in all, six skins of 10 mm.
+    for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0015 * step * (1.0 + 0.3 * std::sin(7.0 * a.x[i]));
+    sys.clear_external();
+    std::fill(fa.begin(), fa.end(), 0.0);
+    const auto ta = full.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, true);
+    const std::vector<Vec3> ga = G.f_ext;
+    sys.clear_external();
+    std::fill(fb.begin(), fb.end(), 0.0);
+    const auto tb = held.apply(G, b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n, step == 0);
+    ASSERT_EQ(ta.n_contacts, tb.n_contacts) << "step " << step;
+    EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N) << "step " << step;
+    for (size_t i = 0; i < G.size(); ++i) EXPECT_EQ(ga[i], G.f_ext[i]);
+    for (int i = 0; i < 3 * n; ++i) ASSERT_EQ(fa[i], fb[i]) << "node force " << i << " step " << step;
+  }
+  EXPECT_GT(full.n_searches(), held.n_searches());
+  EXPECT_GT(held.n_searches(), 1);  // the nodes left the skin, so the held contact searched again
+  EXPECT_GT(full.apply(G, a.view(), 1e-5, nullptr, nullptr, nullptr).n_contacts, 0);
+}
