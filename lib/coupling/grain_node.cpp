@@ -66,9 +66,21 @@ void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
     xs_[i] = nv.x[i], ys_[i] = nv.y[i], zs_[i] = nv.z[i];
   }
   for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || hi[k] - lo[k] > 1e4)
+    if (!std::isfinite(lo[k]) || !std::isfinite(hi[k]) || hi[k] - lo[k] > 1e4) {
+      int bad = -1;  // first node that is non-finite, else the one farthest from the first node
+      double far = -1;
+      for (int i = 0; i < n && bad < 0; ++i) {
+        if (!std::isfinite(nv.x[i]) || !std::isfinite(nv.y[i]) || !std::isfinite(nv.z[i])) bad = i;
+      }
+      for (int i = 0; bad < 0 && i < n; ++i) {
+        const double d = std::abs(nv.x[i] - nv.x[0]) + std::abs(nv.y[i] - nv.y[0]) + std::abs(nv.z[i] - nv.z[0]);
+        if (d > far) far = d, bad = i;
+      }
       throw NumericalError("shell", "barrier nodes non-finite or scattered over more than 10 km (axis " +
-                                        std::to_string(k) + ") in the grain-barrier contact");
+                                        std::to_string(k) + ") in the grain-barrier contact: node " +
+                                        std::to_string(bad) + " at (" + std::to_string(nv.x[bad]) + ", " +
+                                        std::to_string(nv.y[bad]) + ", " + std::to_string(nv.z[bad]) + ") m");
+    }
   int dim[3];
   for (int k = 0; k < 3; ++k) {
     lo[k] -= cell_m_;

@@ -240,7 +240,13 @@ io::Result run(Model& m, const RunOptions& opt) {
   bool settled_early = false;
   while (s.t < t_end - 1e-12) {
     check_interrupt();
-    outer_step(m, s);
+    try {
+      outer_step(m, s);
+    } catch (const NumericalError& e) {
+      // Every stop names the simulated time, also where the module that raised it has no clock.
+      if (e.cause().find("t = ") != std::string::npos) throw;
+      throw NumericalError(e.module(), e.cause() + " (at t = " + std::to_string(s.t) + " s)");
+    }
     if (++step % every) continue;
     const Vec3 F = s.impulse / s.impulse_t;
     rec.sample(s.t, F, s.impulse_normal / s.impulse_t);
