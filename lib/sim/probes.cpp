@@ -109,6 +109,43 @@ Recorder::Recorder(Model& m, io::Result& r) : m_(m), r_(r) {
   if (!m.scene.output.snapshot_times_s.empty()) snapshot_every_ = 0;
 }
 
+void Recorder::update_surface() {
+  if (!m_.shell) return;
+  const auto& sh = *m_.shell;
+  const auto& M = sh.mesh();
+  const int n = sh.n_nodes();
+  if (surf_ny_ == 0) {  // bounds from the undeformed mesh, one bin of margin
+    double y0 = 1e300, y1 = -1e300, z0 = 1e300, z1 = -1e300;
+    for (int i = 0; i < n; ++i)
+      y0 = std::min(y0, M.Y_m[i]), y1 = std::max(y1, M.Y_m[i]), z0 = std::min(z0, M.Z_m[i]), z1 = std::max(z1, M.Z_m[i]);
+    surf_h_ = 2.0 * std::max(m_.node_spacing_m, 1e-3);
+    surf_y0_ = y0 - surf_h_, surf_z0_ = z0 - surf_h_;
+    surf_ny_ = static_cast<int>((y1 - y0) / surf_h_) + 3;
+    surf_nz_ = static_cast<int>((z1 - z0) / surf_h_) + 3;
+    surf_x_.assign(static_cast<size_t>(surf_ny_) * surf_nz_, 0.0);
+    surf_n_.assign(surf_x_.size(), 0);
+  }
+  std::fill(surf_x_.begin(), surf_x_.end(), 0.0);
+  std::fill(surf_n_.begin(), surf_n_.end(), 0);
+  for (int i = 0; i < n; ++i) {
+    const int a = static_cast<int>(std::floor((sh.y_m[i] - surf_y0_) / surf_h_));
+    const int b = static_cast<int>(std::floor((sh.z_m[i] - surf_z0_) / surf_h_));
+    if (a < 0 || b < 0 || a >= surf_ny_ || b >= surf_nz_ || !std::isfinite(sh.x_m[i])) continue;
+    surf_x_[static_cast<size_t>(b) * surf_ny_ + a] += sh.x_m[i];
+    ++surf_n_[static_cast<size_t>(b) * surf_ny_ + a];
+  }
+  for (size_t k = 0; k < surf_x_.size(); ++k) surf_x_[k] = surf_n_[k] ? surf_x_[k] / surf_n_[k] : m_.barrier_x_m;
+}
+
+bool Recorder::upstream(const Vec3& p) const {
+  if (!m_.scene.barrier) return true;
+  if (surf_ny_ == 0) return p.x() < m_.barrier_x_m;
+  const int a = static_cast<int>(std::floor((p.y() - surf_y0_) / surf_h_));
+  const int b = static_cast<int>(std::floor((p.z() - surf_z0_) / surf_h_));
+  if (a < 0 || b < 0 || a >= surf_ny_ || b >= surf_nz_) return p.x() < m_.barrier_x_m;
+  return p.x() < surf_x_[static_cast<size_t>(b) * surf_ny_ + a];
+}
+
 Recorder::FluidScan Recorder::scan_fluid() const {
   FluidScan f;
   const auto& fl = *m_.fluid;
@@ -126,7 +163,7 @@ Recorder::FluidScan Recorder::scan_fluid() const {
         const double rho = fl.density_kg_m3(c);
         const double mass = phi * rho * V;
         const Vec3 x = fl.cell_centre_m(i, j, k);
-        (x.x() < m_.barrier_x_m || !m_.scene.barrier ? f.mass_up_kg : f.mass_down_kg) += mass;
+        (upstream(x) ? f.mass_up_kg : f.mass_down_kg) += mass;
         f.com_x_num += mass * x.x();
         const Vec3 u = fl.velocity_m_s(c);
         f.kinetic_J += 0.5 * mass * u.squaredNorm();
@@ -144,6 +181,7 @@ Recorder::FluidScan Recorder::scan_fluid() const {
 void Recorder::sample(double t, const Vec3& F, double Fn) {
   auto& S = r_.series;
   S.t_s.push_back(t);
+  update_surface();
   const bool barrier = m_.scene.barrier.has_value();
   if (barrier) {
     S.force_axial_N.push_back(F.x());
@@ -157,7 +195,7 @@ void Recorder::sample(double t, const Vec3& F, double Fn) {
     const auto& G = m_.grains->grains();
     for (size_t i = 0; i < G.size(); ++i) {
       if (!G.active[i]) down += G.m[i];
-      else (G.x[i].x() < m_.barrier_x_m || !barrier ? up : down) += G.m[i];
+      else (upstream(G.x[i]) ? up : down) += G.m[i];
     }
   }
   FluidScan fs;
@@ -346,7 +384,7 @@ void Recorder::finish(double t_end, bool settled_early, double max_overlap_barri
   }
   // Masses and deposit.
   if (!S.retained_mass_kg.empty()) {
-    sum.set("retained_mass_kg", S.retained_mass_kg.back(), "kg", "grains and fluid upstream of the barrier");
+    sum.set("retained_mass_kg", S.retained_mass_kg.back(), "kg", "grains and fluid upstream of the deformed barrier surface");
     sum.set("passed_mass_kg", S.passed_mass_kg.back(), "kg");
   }
   double mx = 0, mm = 0;

@@ -32,6 +32,15 @@ class Recorder {
   };
   FluidScan scan_fluid() const;
   void snapshot(double t_s);
+  // Retained means upstream of the deformed barrier: a map x_s(y, z) of the net's current
+  // position over the channel section (bins of twice the node spacing, mean x of the nodes in a
+  // bin; empty bins and points outside the map use the undeformed plane), refreshed per sample.
+  void update_surface();
+  bool upstream(const Vec3& p) const;
+  double surf_y0_ = 0, surf_z0_ = 0, surf_h_ = 1;
+  int surf_ny_ = 0, surf_nz_ = 0;
+  std::vector<double> surf_x_;
+  std::vector<int> surf_n_;
 
   Model& m_;
   io::Result& r_;
