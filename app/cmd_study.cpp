@@ -1,4 +1,4 @@
-// `barrierdesign study convergence SCENE.toml|ID --out DIR [--ladder dx|dem_dt|all]`: how fast
+// `barrierdesign study convergence SCENE.toml|ID --out DIR [--ladder dx|dem_dt|all] [--seeds N]`: how fast
 // against how accurate (SPEC Sec. 1 job 5, Sec. 6). Rung 0 runs at the scene's resolution (its
 // quality preset or explicit values); rung k refines the lattice spacing dx, the DEM step, or
 // both, by ratio^k from the values rung 0 used. Every rung is a full result folder DIR/rung_<k>/.
@@ -6,6 +6,9 @@
 // the rim energy peak and every probe's final value, their error against the finest rung and
 // against a Richardson estimate with its observed order (lib/report/convergence.hpp);
 // DIR/images/convergence.png plots error against cost, log-log.
+// With --seeds N every rung is the mean of N runs at grain seeds s0..s0+N-1 (rung_<k>/seed_<s>/),
+// with the standard error of that mean; a Richardson estimate is made only where the differences
+// between rungs stand out of twice their standard error (docs/quality.md, run-to-run scatter).
 // Exit: 0 every rung finished; 2 bad input (before anything ran); 3 a rung failed (the study of
 // the others is still written); 4 interrupted.
 #include "commands.hpp"
@@ -31,6 +34,7 @@ namespace {
 struct StudyArgs {
   std::string target, scene_case, out, ladder = "all";
   int rungs = 3;
+  int seeds = 1;
   double ratio = std::sqrt(2.0);
   RunSettings s;
 };
@@ -62,6 +66,10 @@ void execute(const StudyArgs& a) {
   if ((a.ladder == "dx" && !fluid) || (a.ladder == "dem_dt" && !grains) || (a.ladder == "all" && !fluid && !grains))
     throw bd::InputError({bd::InputIssue{scene_path, "--ladder", a.ladder,
                                          std::string("refines nothing in this scene: dx needs [fluid], dem_dt needs [grains]")}});
+  if (a.seeds > 1 && !grains)
+    throw bd::InputError({bd::InputIssue{scene_path, "--seeds", std::to_string(a.seeds),
+                                         "averages over grain seeds: needs [grains] (use --seeds 1)"}});
+  const long seed0 = grains ? scene.grains->seed : 0;
   check_out_free(a.out, a.s.overwrite);
   fs::create_directories(a.out + "/images");
 
@@ -102,27 +110,59 @@ void execute(const StudyArgs& a) {
       continue;
     }
     bd::log::info("study: rung ", k, " of ", a.rungs - 1, sets.size() > base.size() ? ": " + sets.back() : std::string(": scene resolution"));
-    MemberOutcome o;
-    try {
-      o = run_member(a.s, scene_path, sets, cat, a.out + "/" + rung.folder);
-    } catch (const bd::Interrupted&) {
-      rung.status = "interrupted";
-      rung.exit_code = interrupted;
-      write_study();
-      std::fprintf(stderr, "interrupted: rung %d has no result; the study of the finished rungs is in %s\n", k, a.out.c_str());
-      throw ExitCode{interrupted};
-    }
-    rung.exit_code = o.exit_code;
-    rung.status = o.status;
-    rung.error = o.error;
-    rung.wall_s = o.timings.get("total_s", o.wall_s);
-    rung.dx_m = o.resolution.get("dx_m", 0);
-    rung.dt_dem_s = o.resolution.get("dt_dem_s", 0);
-    if (rung.finished()) {
+    // One member per grain seed (rung_<k>/ itself with one seed, rung_<k>/seed_<s>/ with more);
+    // the rung's values are the members' means, its cost the mean member wall time.
+    std::vector<bd::io::Scalars> member_values;
+    double wall_sum = 0;
+    for (int j = 0; j < a.seeds; ++j) {
+      std::vector<std::string> msets = sets;
+      std::string folder = a.out + "/" + rung.folder;
+      if (a.seeds > 1) {
+        msets.push_back("grains.seed=" + std::to_string(seed0 + j));
+        folder += "/seed_" + std::to_string(seed0 + j);
+        fs::create_directories(a.out + "/" + rung.folder);
+      }
+      MemberOutcome o;
+      try {
+        o = run_member(a.s, scene_path, msets, cat, folder);
+      } catch (const bd::Interrupted&) {
+        rung.status = "interrupted";
+        rung.exit_code = interrupted;
+        write_study();
+        std::fprintf(stderr, "interrupted: rung %d has no result; the study of the finished rungs is in %s\n", k, a.out.c_str());
+        throw ExitCode{interrupted};
+      }
+      if (j == 0 || !(o.exit_code == 0 || o.exit_code == 1)) {
+        rung.exit_code = o.exit_code;
+        rung.status = o.status;
+        rung.error = a.seeds > 1 && !o.error.empty() ? "seed " + std::to_string(seed0 + j) + ": " + o.error : o.error;
+      }
+      if (j == 0) {
+        rung.dx_m = o.resolution.get("dx_m", 0);
+        rung.dt_dem_s = o.resolution.get("dt_dem_s", 0);
+      }
+      wall_sum += o.timings.get("total_s", o.wall_s);
+      if (!(o.exit_code == 0 || o.exit_code == 1)) break;  // a failed member fails the rung
+      bd::io::Scalars v;
       for (const auto& key : bd::report::study_scalar_keys())
-        if (const auto* x = o.summary.find(key)) rung.values.set(x->key, x->value, x->unit, x->note);
+        if (const auto* x = o.summary.find(key)) v.set(x->key, x->value, x->unit, x->note);
       for (const auto& p : o.probes)
-        if (!p.values.empty()) rung.values.set("probe_" + p.name + "_final", p.values.back(), p.unit);
+        if (!p.values.empty()) v.set("probe_" + p.name + "_final", p.values.back(), p.unit);
+      member_values.push_back(std::move(v));
+    }
+    rung.members = static_cast<int>(member_values.size());
+    rung.wall_s = wall_sum / std::max(1, rung.members);
+    if (rung.finished() && !member_values.empty()) {
+      for (const auto& x : member_values.front().items) {
+        std::vector<double> xs;
+        for (const auto& v : member_values)
+          if (v.has(x.key)) xs.push_back(v.get(x.key, 0.0));
+        if (xs.size() != member_values.size()) continue;  // a quantity every member has
+        double mean = 0, sem = 0;
+        bd::report::mean_sem(xs, mean, sem);
+        rung.values.set(x.key, mean, x.unit, x.note);
+        if (xs.size() >= 2) rung.sem.set(x.key, sem, x.unit, "standard error of the mean over the seeds");
+      }
     }
     if (k == 0) {
       if (!rung.finished()) {
@@ -148,6 +188,7 @@ void execute(const StudyArgs& a) {
   for (const auto& q : st.quantities) {
     const auto& R = q.richardson;
     std::printf("  %-26s finest %-12.6g", q.key.c_str(), q.value.empty() ? NAN : q.value.back());
+    if (!q.sem.empty() && std::isfinite(q.sem.back())) std::printf(" (standard error %.3g)", q.sem.back());
     if (R.valid) std::printf(" Richardson %-12.6g order %.3g", R.estimate, R.order);
     else std::printf(" no Richardson estimate (%s)", R.note.c_str());
     std::printf("\n");
@@ -168,6 +209,10 @@ void add_study(CLI::App& app) {
   c->add_option("--ladder", a->ladder, "What to refine: dx | dem_dt | all (default all)")->check(CLI::IsMember({"dx", "dem_dt", "all"}));
   c->add_option("--rungs", a->rungs, "Number of rungs including the scene's own resolution (default 3)")->check(CLI::Range(2, 8));
   c->add_option("--ratio", a->ratio, "Refinement ratio between rungs (default sqrt 2)")->check(CLI::Range(1.05, 4.0));
+  c->add_option("--seeds", a->seeds,
+                "Grain seeds per rung (default 1): each rung is the mean of runs at seeds s0..s0+N-1, "
+                "with its standard error; differences within twice their standard error are not resolved")
+      ->check(CLI::Range(1, 32));
   add_run_options(c, a->s);
   c->callback([a] { execute(*a); });
 }

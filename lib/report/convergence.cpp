@@ -67,6 +67,27 @@ Richardson richardson(double h1, double f1, double h2, double f2, double h3, dou
   return R;
 }
 
+void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
+  mean = kNaN, sem = kNaN;
+  if (v.empty()) return;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= double(v.size());
+  mean = m;
+  if (v.size() < 2) return;
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  sem = std::sqrt(ss / double(v.size() - 1) / double(v.size()));
+}
+
+namespace {
+bool seeded(const ConvergenceStudy& s) {
+  for (const auto& r : s.rungs)
+    if (r.members > 1) return true;
+  return false;
+}
+}  // namespace
+
 const std::vector<std::string>& study_scalar_keys() {
   static const std::vector<std::string> k = {"peak_force_N", "stationary_force_N", "t_S_s", "rim_energy_peak_J"};
   return k;
@@ -89,6 +110,8 @@ void analyse_study(ConvergenceStudy& s) {
     q.unit = x.unit;
     q.value.assign(s.rungs.size(), kNaN);
     for (size_t i : done) q.value[i] = s.rungs[i].values.get(x.key, kNaN);
+    q.sem.assign(s.rungs.size(), kNaN);
+    for (size_t i : done) q.sem[i] = s.rungs[i].sem.get(x.key, kNaN);
     q.err_finest.assign(s.rungs.size(), kNaN);
     for (size_t i : done) q.err_finest[i] = rel(q.value[i], q.value[fin]);
     q.err_extrapolated.assign(s.rungs.size(), kNaN);
@@ -97,6 +120,15 @@ void analyse_study(ConvergenceStudy& s) {
       std::sort(by_h.begin(), by_h.end(), [&](size_t a, size_t b) { return s.rungs[a].h > s.rungs[b].h; });
       const size_t a = by_h[by_h.size() - 3], b = by_h[by_h.size() - 2], c = by_h[by_h.size() - 1];
       q.richardson = richardson(s.rungs[a].h, q.value[a], s.rungs[b].h, q.value[b], s.rungs[c].h, q.value[c]);
+      // Seed means: both differences must stand out of their own scatter.
+      auto resolved = [&](size_t u, size_t w) {
+        const double e = std::hypot(q.sem[u], q.sem[w]);
+        return !std::isfinite(e) || std::abs(q.value[u] - q.value[w]) > 2.0 * e;
+      };
+      if (q.richardson.valid && (!resolved(a, b) || !resolved(b, c))) {
+        q.richardson.valid = false;
+        q.richardson.note = "a difference between rungs is within twice its seed standard error: not resolved";
+      }
       if (q.richardson.valid)
         for (size_t i : done) q.err_extrapolated[i] = rel(q.value[i], q.richardson.estimate);
     } else {
@@ -107,14 +139,23 @@ void analyse_study(ConvergenceStudy& s) {
 }
 
 std::string study_csv(const ConvergenceStudy& s) {
+  const bool sd = seeded(s);
   std::string t = "rung,folder,h,dx_m,dt_dem_s,wall_s,exit_code,status";
-  for (const auto& q : s.quantities) t += "," + q.key + "," + q.key + "_err_finest," + q.key + "_err_extrapolated";
+  if (sd) t += ",members";
+  for (const auto& q : s.quantities) {
+    t += "," + q.key + "," + q.key + "_err_finest," + q.key + "_err_extrapolated";
+    if (sd) t += "," + q.key + "_sem";
+  }
   t += ",error\n";
   for (size_t i = 0; i < s.rungs.size(); ++i) {
     const auto& r = s.rungs[i];
     t += std::to_string(i) + "," + csv_cell(r.folder) + "," + num(r.h) + "," + num(r.dx_m) + "," + num(r.dt_dem_s) + "," +
          num(r.wall_s) + "," + std::to_string(r.exit_code) + "," + r.status;
-    for (const auto& q : s.quantities) t += "," + num(q.value[i]) + "," + num(q.err_finest[i]) + "," + num(q.err_extrapolated[i]);
+    if (sd) t += "," + std::to_string(r.members);
+    for (const auto& q : s.quantities) {
+      t += "," + num(q.value[i]) + "," + num(q.err_finest[i]) + "," + num(q.err_extrapolated[i]);
+      if (sd) t += "," + num(q.sem[i]);
+    }
     t += "," + csv_cell(r.error) + "\n";
   }
   return t;
@@ -127,6 +168,7 @@ std::string study_json(const ConvergenceStudy& s) {
   for (const auto& r : s.rungs) {
     json::Object j;
     j.str("folder", r.folder).num("h", r.h).num("dx_m", r.dx_m).num("dt_dem_s", r.dt_dem_s).num("wall_s", r.wall_s);
+    j.integer("members", r.members);
     j.integer("exit_code", r.exit_code).str("status", r.status).str("error", r.error);
     rungs.push_back(j.dump());
   }
@@ -142,7 +184,7 @@ std::string study_json(const ConvergenceStudy& s) {
   for (const auto& q : s.quantities) {
     json::Object j;
     j.str("unit", q.unit).raw("values", nums(q.value)).raw("err_finest", nums(q.err_finest));
-    j.raw("err_extrapolated", nums(q.err_extrapolated));
+    j.raw("err_extrapolated", nums(q.err_extrapolated)).raw("sem", nums(q.sem));
     json::Object R;
     R.boolean("valid", q.richardson.valid).num("order", q.richardson.order);
     R.num("estimate", q.richardson.valid ? q.richardson.estimate : kNaN).str("note", q.richardson.note);

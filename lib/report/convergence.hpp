@@ -34,7 +34,10 @@ struct StudyRung {
   double wall_s = 0;     ///< wall time of the rung (s): the cost
   int exit_code = 0;     ///< SPEC Sec. 4 code of the rung; only 0 and 1 count as results
   std::string status, error;
-  io::Scalars values;    ///< recorded quantities (summary scalars and probe finals)
+  io::Scalars values;    ///< recorded quantities (summary scalars and probe finals); with
+                         ///< several seeds the mean over the members
+  int members = 1;       ///< runs averaged into `values` (one per grain seed)
+  io::Scalars sem;       ///< standard error of the mean per quantity (members >= 2 only)
   bool finished() const { return exit_code == 0 || exit_code == 1; }
 };
 
@@ -44,6 +47,7 @@ struct QuantityConvergence {
   std::vector<double> value;             ///< per rung (NaN for an unfinished rung)
   std::vector<double> err_finest;        ///< |value - finest| / |finest| (NaN when finest is 0)
   std::vector<double> err_extrapolated;  ///< |value - estimate| / |estimate| (NaN without a valid estimate)
+  std::vector<double> sem;               ///< standard error of the rung mean (NaN with one member)
   Richardson richardson;                 ///< from the three finest finished rungs
 };
 
@@ -60,11 +64,17 @@ struct ConvergenceStudy {
 const std::vector<std::string>& study_scalar_keys();
 
 /// Fills `s.quantities`: every value present in all finished rungs, errors and Richardson
-/// estimates (needs three finished rungs; with fewer only the error against the finest).
+/// estimates (needs three finished rungs; with fewer only the error against the finest). With
+/// seed means (sem known on the three rungs), a difference between neighbouring rungs smaller
+/// than twice its standard error sqrt(sem_a^2 + sem_b^2) is not resolved, and no estimate is made.
 void analyse_study(ConvergenceStudy& s);
 
+/// Mean and standard error of the mean of the values (n >= 2 for the error; NaN otherwise).
+void mean_sem(const std::vector<double>& v, double& mean, double& sem);
+
 /// study.csv: one row per rung: rung, folder, h, dx_m, dt_dem_s, wall_s, exit_code, status, then
-/// per quantity `<key>`, `<key>_err_finest`, `<key>_err_extrapolated`, then error.
+/// per quantity `<key>`, `<key>_err_finest`, `<key>_err_extrapolated` (and `<key>_sem` when any
+/// rung averages several seeds, after a `members` column), then error.
 std::string study_csv(const ConvergenceStudy& s);
 /// study.json: the rungs, and per quantity its values, errors and Richardson estimate and order.
 std::string study_json(const ConvergenceStudy& s);

@@ -54,5 +54,32 @@ for k in 0 1 2; do
 done
 grep -q '"probe_front_final"' "$tmp/st/study.json" || { say "FAIL: study.json lacks the front"; fail=1; }
 grep -q '"richardson"' "$tmp/st/study.json" || { say "FAIL: study.json lacks the Richardson block"; fail=1; }
+# --seeds: each rung is the mean of its members (grain seeds 1..3 of a small dry case), with the
+# standard error of that mean; checked against the members' own summary.json (the CSV has 9
+# significant digits: 1e-8 relative). A scene without grains refuses --seeds (exit 2).
+"$B" study convergence "$scene" --ladder dx --seeds 2 --out "$tmp/bad2" "${common[@]}" >/dev/null 2>&1
+rc=$?; [ $rc -eq 2 ] || { say "FAIL: --seeds on a scene without grains: exit $rc, expected 2"; fail=1; }
+gscene="$SRC/catalogs/examples/grains_rigid_barrier.toml"
+"$B" study convergence "$gscene" --ladder dem_dt --rungs 2 --seeds 3 --threads 1 --end-time 2 --no-render \
+  --out "$tmp/sd" >"$tmp/out2" 2>"$tmp/err2"
+rc=$?; [ $rc -eq 0 ] || { say "FAIL: seeded study exit $rc"; tail -5 "$tmp/err2"; fail=1; }
+csv2="$tmp/sd/study.csv"
+c2() { head -1 "$csv2" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+cm=$(c2 members); cp=$(c2 peak_force_N); cs=$(c2 peak_force_N_sem)
+[ -n "$cm" ] && [ -n "$cp" ] && [ -n "$cs" ] || { say "FAIL: seeded study.csv columns"; head -1 "$csv2"; fail=1; }
+pk() { grep -o '"peak_force_N": *[-0-9.e+]*' "$1" | head -1 | sed 's/.*: *//'; }
+for k in 0 1; do
+  vals=""
+  for sd in 1 2 3; do
+    f="$tmp/sd/rung_$k/seed_$sd/summary.json"
+    [ -s "$f" ] || { say "FAIL: missing rung_$k/seed_$sd/summary.json"; fail=1; continue; }
+    vals="$vals $(pk "$f")"
+  done
+  awk -F, -v r=$((k + 2)) -v cm="$cm" -v cp="$cp" -v cs="$cs" -v vals="$vals" 'NR == r {
+      n = split(vals, v, " "); if (n != 3 || $cm != 3) exit 1
+      m = (v[1] + v[2] + v[3]) / 3; ss = 0; for (i = 1; i <= 3; ++i) ss += (v[i] - m) ^ 2
+      se = sqrt(ss / 2 / 3); d = $cp - m; e = $cs - se; if (d < 0) d = -d; if (e < 0) e = -e
+      exit !(d <= 1e-8 * m && e <= 1e-8 * m) }' "$csv2" || { say "FAIL: rung $k seed mean or standard error"; grep -v '^rung' "$csv2" | head -3; fail=1; }
+done
 [ $fail -eq 0 ] && say "ok: study convergence contract"
 exit $fail

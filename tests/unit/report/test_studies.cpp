@@ -91,6 +91,37 @@ TEST(ConvergenceStudy, ErrorsAgainstFinestAndEstimate) {
   EXPECT_EQ(plot.curves[0].x.size(), 3u);  // all three rungs have a nonzero error against the estimate
 }
 
+// Seed means: the same three rungs as above (f = 100 + 40 h^2) give an estimate when the seed
+// standard errors are small against the differences (30 and 7.5), and none when the finer
+// difference (7.5) is within twice its standard error sqrt(3^2 + 3^2) = 4.24; the CSV gains a
+// members column and one _sem column per quantity.
+TEST(ConvergenceStudy, SeedScatterDecidesWhetherDifferencesAreResolved) {
+  for (const double e : {0.5, 3.0}) {
+    report::ConvergenceStudy s;
+    s.rungs = {rung(1, 1, {{"peak_force_N", 140}}), rung(0.5, 8, {{"peak_force_N", 110}}), rung(0.25, 64, {{"peak_force_N", 102.5}})};
+    for (auto& r : s.rungs) r.members = 4, r.sem.set("peak_force_N", e, "N");
+    report::analyse_study(s);
+    ASSERT_EQ(s.quantities.size(), 1u);
+    const auto& q = s.quantities[0];
+    EXPECT_EQ(q.sem[1], e);
+    if (e < 1) {
+      EXPECT_TRUE(q.richardson.valid) << q.richardson.note;
+      EXPECT_NEAR(q.richardson.order, 2.0, 1e-9);
+    } else {
+      EXPECT_FALSE(q.richardson.valid);
+      EXPECT_NE(q.richardson.note.find("standard error"), std::string::npos) << q.richardson.note;
+    }
+    const std::string csv = report::study_csv(s);
+    EXPECT_EQ(csv.substr(0, csv.find('\n')),
+              "rung,folder,h,dx_m,dt_dem_s,wall_s,exit_code,status,members,peak_force_N,peak_force_N_err_finest,"
+              "peak_force_N_err_extrapolated,peak_force_N_sem,error");
+  }
+  double m = 0, se = 0;
+  report::mean_sem({1.0, 2.0, 3.0, 6.0}, m, se);  // mean 3, sample sd sqrt(14/3), se sd/2
+  EXPECT_DOUBLE_EQ(m, 3.0);
+  EXPECT_NEAR(se, std::sqrt(14.0 / 3.0) / 2.0, 1e-14);
+}
+
 // A failed rung counts for nothing: with two finished rungs there is no Richardson estimate.
 TEST(ConvergenceStudy, FailedRungIsLeftOut) {
   report::ConvergenceStudy s;
