@@ -37,6 +37,7 @@ void validate(const ShellConfig& c) {
   if (!(i.refresh_iterations >= 1)) is.push_back({"", "shell.refresh_iterations", std::to_string(i.refresh_iterations), "must be >= 1"});
   if (!(i.quasi_newton_pairs >= 0 && i.quasi_newton_pairs <= 100)) is.push_back({"", "shell.quasi_newton_pairs", std::to_string(i.quasi_newton_pairs), "must be in [0, 100]"});
   if (!(i.max_halvings >= 0 && i.max_halvings <= 20)) is.push_back({"", "shell.max_halvings", std::to_string(i.max_halvings), "must be in [0, 20]"});
+  if (!(i.auto_max_omega1_dt >= 0)) is.push_back({"", "shell.auto_max_omega1_dt", std::to_string(i.auto_max_omega1_dt), "must be >= 0 (0: off)"});
   if (!(i.auto_max_substeps >= 1)) is.push_back({"", "shell.auto_max_substeps", std::to_string(i.auto_max_substeps), "must be >= 1"});
   if (!(i.safety > 0 && i.safety <= 1)) is.push_back({"", "shell.safety", std::to_string(i.safety), "must be in (0, 1]"});
   if (!(i.max_dt_s > 0)) is.push_back({"", "shell.max_dt", std::to_string(i.max_dt_s) + " s", "must be > 0"});
@@ -99,9 +100,10 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
 
   x_m = X0_; y_m = Y0_; z_m = Z0_;
   vx_m_s.assign(nn, 0); vy_m_s.assign(nn, 0); vz_m_s.assign(nn, 0);
+  vhx_m_s.assign(nn, 0); vhy_m_s.assign(nn, 0); vhz_m_s.assign(nn, 0);
   fx_ext_N.assign(nn, 0); fy_ext_N.assign(nn, 0); fz_ext_N.assign(nn, 0);
   for (auto* v : {&fx_int_, &fy_int_, &fz_int_, &ax_, &ay_, &az_, &fx_prev_, &fy_prev_, &fz_prev_,
-                  &nm_ax_, &nm_ay_, &nm_az_})
+                  &nm_ax_, &nm_ay_, &nm_az_, &fxa_, &fya_, &fza_, &xb_, &yb_, &zb_})
     v->assign(nn, 0.0);
 
   const double c_m = std::sqrt(mc.E_Pa / (mc.density_kg_m3 * (1 - mc.nu * mc.nu)));
@@ -293,7 +295,12 @@ void Shell::advance(double dt_outer_s) {
     nm_init_ = false;
   }
   const bool expl = scheme == "central_difference";
-  const double lim = expl ? stable_dt_s() : ic.max_dt_s;
+  double lim = expl ? stable_dt_s() : ic.max_dt_s;
+  if (!expl && ic.name == "auto" && ic.auto_max_omega1_dt > 0) {
+    // Accuracy rule of the auto implicit step: omega_1 dt <= auto_max_omega1_dt.
+    if (t_omega1_s_ < 0 || (ic.dt_update_period_s > 0 && time_s_ - t_omega1_s_ >= ic.dt_update_period_s)) update_omega1();
+    if (omega1_ > 0) lim = std::min(lim, ic.auto_max_omega1_dt / omega1_);
+  }
   const int n = std::max(1, int(std::ceil(dt_outer_s / lim * (1 - 1e-12))));
   if (n != last_logged_substeps_ || scheme != last_integrator_) {
     log::info("shell: ", scheme, (ic.name == "auto" ? " (auto)" : ""), " sub-steps ", n, " of dt = ", dt_outer_s / n,
@@ -317,10 +324,16 @@ void Shell::step(double dt) {
 }
 
 void Shell::step_with(const std::string& scheme, double dt) {
-  if (scheme == "central_difference")
+  if (scheme == "central_difference") {
     step_explicit(dt);
-  else
+  } else {
+    xb_ = x_m; yb_ = y_m; zb_ = z_m;  // capacity kept: no allocation
     step_implicit(dt, scheme);
+    const double inv = 1.0 / dt;
+    for (int i = 0; i < n_nodes(); ++i) {
+      vhx_m_s[i] = (x_m[i] - xb_[i]) * inv; vhy_m_s[i] = (y_m[i] - yb_[i]) * inv; vhz_m_s[i] = (z_m[i] - zb_[i]) * inv;
+    }
+  }
   time_s_ += dt;
 }
 
@@ -336,18 +349,38 @@ void Shell::step_explicit(double dt) {
       az_[i] = im * (fz_ext_N[i] - fz_int_[i] - alpha_ * mass_[i] * vz_m_s[i]);
     }
     forces_valid_ = true;
+  } else {
+    // The external force is the force at the current positions x_n (a contact law evaluated
+    // between two steps). The last half kick (t_n - dt/2 -> t_n) used the force held from the
+    // step before, so replace it there too: v_n += dt_prev/2 (f_new - f_old)/m, and in a_n.
+    // Then v_{n+1/2} = v_{n-1/2} + dt a(x_n) with the force at x_n, as in the leapfrog form of
+    // the central difference. Without this the force of x_n acted first at x_{n+1}: a one-step
+    // lag that makes a stiff undamped spring (the grain-node trapping spring) unstable at any
+    // step (|z| = sqrt(1 + (omega dt)^2) per step; docs/shell.md).
+    const double h0 = 0.5 * dt_last_explicit_;
+    for (int i = 0; i < nn; ++i) {
+      if (mesh_.fixed[i]) continue;
+      const double im = 1.0 / mass_[i];
+      const double dx = im * (fx_ext_N[i] - fxa_[i]), dy = im * (fy_ext_N[i] - fya_[i]), dz = im * (fz_ext_N[i] - fza_[i]);
+      if (dx == 0 && dy == 0 && dz == 0) continue;
+      vx_m_s[i] += h0 * dx; vy_m_s[i] += h0 * dy; vz_m_s[i] += h0 * dz;
+      ax_[i] += dx; ay_[i] += dy; az_[i] += dz;
+    }
   }
   // Velocity-Verlet form of the central difference scheme; external forces held over the step.
   double wext = 0;
 #pragma omp parallel for schedule(static) reduction(+ : wext) if (nn >= kParallelNodes)
   for (int i = 0; i < nn; ++i) {
+    fxa_[i] = fx_ext_N[i]; fya_[i] = fy_ext_N[i]; fza_[i] = fz_ext_N[i];
     if (mesh_.fixed[i]) continue;
     vx_m_s[i] += 0.5 * dt * ax_[i]; vy_m_s[i] += 0.5 * dt * ay_[i]; vz_m_s[i] += 0.5 * dt * az_[i];
+    vhx_m_s[i] = vx_m_s[i]; vhy_m_s[i] = vy_m_s[i]; vhz_m_s[i] = vz_m_s[i];
     const double dx = dt * vx_m_s[i], dy = dt * vy_m_s[i], dz = dt * vz_m_s[i];
     x_m[i] += dx; y_m[i] += dy; z_m[i] += dz;
     wext += fx_ext_N[i] * dx + fy_ext_N[i] * dy + fz_ext_N[i] * dz;
   }
   work_ext_ += wext;
+  dt_last_explicit_ = dt;
   std::swap(fx_prev_, fx_int_); std::swap(fy_prev_, fy_int_); std::swap(fz_prev_, fz_int_);
   internal_forces(x_m.data(), y_m.data(), z_m.data(), fx_int_.data(), fy_int_.data(), fz_int_.data(),
                   nullptr, nullptr, nullptr);

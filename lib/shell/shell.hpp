@@ -72,6 +72,13 @@ struct IntegratorConfig {
   /// calls: the coupled loop calls advance() once per explicit sub-step (~400 per fluid step),
   /// where a count of 500 calls re-measured every 2.5 ms and cost ~40 % of the shell's time.
   double dt_update_period_s = 0.02;
+  /// "auto", when it picks the implicit scheme: the step is also limited to
+  /// auto_max_omega1_dt / omega_1, omega_1 the lowest frequency of the loaded shell (tension-only
+  /// tangent, re-measured every dt_update_period_s of simulated time), which keeps the lowest
+  /// loaded mode in the regime omega_1 dt <= 1 where generalized_alpha's period error
+  /// ((omega_1 dt)^2/12) and its damping stay small (50 GPa pressure case: +2.36 % against the
+  /// explicit solution with one step of 1.86 ms at omega_1 dt = 1.34; docs/shell.md). 0: off.
+  double auto_max_omega1_dt = 1.0;
 };
 
 /// Counters of the implicit solver since construction (for benchmarks and logs).
@@ -115,8 +122,19 @@ class Shell {
 
   // ---- state (SoA over real nodes; owned by the shell, the caller may write x/v/f_ext) ----
   std::vector<double> x_m, y_m, z_m;        ///< current control-node positions (m)
-  std::vector<double> vx_m_s, vy_m_s, vz_m_s;  ///< velocities (m/s)
-  std::vector<double> fx_ext_N, fy_ext_N, fz_ext_N;  ///< external nodal forces (N), held until changed
+  std::vector<double> vx_m_s, vy_m_s, vz_m_s;  ///< velocities (m/s) at the current time
+  /// Velocity over the last step, (x_{n+1} - x_n) / dt (m/s); zero before the first step. The
+  /// velocity an explicit contact law evaluated at the current positions must use for its
+  /// dashpot and its spring increments: the central-difference stability limit
+  /// 2 (sqrt(1 + zeta^2) - zeta) / omega holds for a dashpot on this velocity; on vx_m_s (the
+  /// end-of-step velocity, which the next step corrects by the new force) a critically damped
+  /// contact becomes unstable from omega dt = 0.48 (docs/shell.md, "Contact forces in the
+  /// explicit step").
+  std::vector<double> vhx_m_s, vhy_m_s, vhz_m_s;
+  /// External nodal forces (N), held until changed. The explicit scheme takes them as the force
+  /// at the current positions x_n and applies them over [t_n - dt/2, t_n + dt/2] (leapfrog): a
+  /// force written between two steps also replaces the held force in the last half kick.
+  std::vector<double> fx_ext_N, fy_ext_N, fz_ext_N;
   const std::vector<double>& mass_kg() const { return mass_; }  ///< lumped nodal mass (kg)
   double time_s() const { return time_s_; }
 
@@ -178,8 +196,11 @@ class Shell {
   /// with dof_map[3*node+k] >= 0 (that value is the row/column), size n_dof x n_dof. Assembled
   /// from element Hessians by central finite differences of the exact element gradient
   /// (relative accuracy ~1e-9). Implemented in tangent.cpp.
+  /// tension_only: the membrane geometric part from the tensile part of the resultant only
+  /// (positive semi-definite under compression; see element_hessian).
   Eigen::SparseMatrix<double> tangent_stiffness(const double* x, const double* y, const double* z,
-                                                const std::vector<int>& dof_map, int n_dof) const;
+                                                const std::vector<int>& dof_map, int n_dof,
+                                                bool tension_only = false) const;
   /// DOF map of the free (unconstrained) DOFs: returns n_free, fills map (-1 for fixed).
   int free_dof_map(std::vector<int>& map) const;
   /// Call after writing x_m/y_m/z_m directly so that cached internal forces are recomputed.
@@ -196,6 +217,9 @@ class Shell {
   /// Lowest natural frequency (rad/s) of the linearised shell about the current state, by
   /// inverse iteration with the sparse tangent; optionally returns the mode (node-major xyz).
   double first_frequency_rad_s(std::vector<double>* mode = nullptr) const;
+  /// omega_1 (rad/s) the "auto" implicit step rule used last (tension-only tangent, see
+  /// IntegratorConfig::auto_max_omega1_dt); 0 before the first implicit auto step.
+  double auto_omega1_rad_s() const { return omega1_; }
 
  private:
   void step_explicit(double dt);
@@ -229,6 +253,15 @@ class Shell {
   mutable std::vector<double> scratch_x_, scratch_y_, scratch_z_;
   std::vector<double> fx_int_, fy_int_, fz_int_, ax_, ay_, az_;
   std::vector<double> fx_prev_, fy_prev_, fz_prev_;
+  std::vector<double> fxa_, fya_, fza_;   // external force included in ax_ (explicit scheme)
+  std::vector<double> xb_, yb_, zb_;      // positions before an implicit step (for vh*_m_s)
+  double dt_last_explicit_ = 0;           // step of the last explicit half kick (s)
+  double omega1_ = 0, t_omega1_s_ = -1;   // auto implicit step rule: omega_1 and when measured (-1: never)
+  Eigen::VectorXd omega1_mode_;           // its mode (warm start of the next measurement)
+  void update_omega1();
+  /// Lowest eigenvalue omega^2 of M^-1 K by inverse iteration (K exact or tension-only), from
+  /// *v when it has the right size; returns -1 when K cannot be factorised.
+  double lowest_omega2(bool tension_only, Eigen::VectorXd& v, int max_iter, double tol) const;
   double time_s_ = 0, dt_stable_s_ = 0, omega_max_ = 0, alpha_ = 0, beta_ = 0;
   double work_ext_ = 0, work_damp_ = 0;
   int last_substeps_ = 0, last_logged_substeps_ = -1;

@@ -16,7 +16,7 @@ constexpr int kParallelHessianElements = 10000;
 }  // namespace
 
 Eigen::SparseMatrix<double> Shell::tangent_stiffness(const double* x, const double* y, const double* z,
-                                                     const std::vector<int>& map, int n_dof) const {
+                                                     const std::vector<int>& map, int n_dof, bool tension_only) const {
   const int ne = n_elements(), nn = n_nodes(), nq = qt_.rule.n;
   std::vector<double> xc(mesh_.n_control()), yc(xc.size()), zc(xc.size());
   expand_to_control(mesh_, x, y, z, xc.data(), yc.data(), zc.data());
@@ -28,7 +28,7 @@ Eigen::SparseMatrix<double> Shell::tangent_stiffness(const double* x, const doub
       const int c = mesh_.patch[e][q];
       xe[q][0] = xc[c]; xe[q][1] = yc[c]; xe[q][2] = zc[c];
     }
-    element_hessian(qt_, &ref_[size_t(e) * nq], mat_[e], xe, &He[size_t(e) * 1296]);
+    element_hessian(qt_, &ref_[size_t(e) * nq], mat_[e], xe, &He[size_t(e) * 1296], tension_only);
   }
   // Expand control points into real nodes (ghost rules) and keep only mapped DOFs.
   auto expand = [&](int c, std::vector<std::pair<int, double>>& out) {
@@ -172,33 +172,55 @@ int Shell::solve_static(double rel_tol, int max_iter, const ExtraLoad& extra) {
   return it;
 }
 
-double Shell::first_frequency_rad_s(std::vector<double>* mode) const {
+double Shell::lowest_omega2(bool tension_only, Eigen::VectorXd& v, int max_iter, double tol) const {
   std::vector<int> map;
   const int nf = free_dof_map(map);
-  const Eigen::SparseMatrix<double> K = tangent_stiffness(x_m.data(), y_m.data(), z_m.data(), map, nf);
+  if (nf == 0) return -1;
+  const Eigen::SparseMatrix<double> K = tangent_stiffness(x_m.data(), y_m.data(), z_m.data(), map, nf, tension_only);
   Eigen::VectorXd m(nf);
   for (int i = 0; i < n_nodes(); ++i)
     for (int k = 0; k < 3; ++k)
       if (map[3 * i + k] >= 0) m[map[3 * i + k]] = mass_[i];
   Solver solver(K);
-  if (solver.info() != Eigen::Success) throw NumericalError("shell", "first frequency: singular tangent (unconstrained shell?)");
-  Eigen::VectorXd v = Eigen::VectorXd::Ones(nf), w;
+  if (solver.info() != Eigen::Success) return -1;
+  if (v.size() != nf) v = Eigen::VectorXd::Ones(nf);
+  Eigen::VectorXd w;
   double lam = 0;
-  for (int it = 0; it < 500; ++it) {
+  for (int it = 0; it < max_iter; ++it) {
     w = solver.solve(m.cwiseProduct(v));
     const double l = v.dot(m.cwiseProduct(v)) / v.dot(m.cwiseProduct(w));  // Rayleigh-type estimate
     v = w / std::sqrt(w.dot(m.cwiseProduct(w)));
-    if (it > 5 && std::abs(l - lam) < 1e-13 * l) { lam = l; break; }
+    if (it > 5 && std::abs(l - lam) < tol * l) { lam = l; break; }
     lam = l;
   }
+  if (!v.allFinite()) { v.resize(0); return -1; }
   const Eigen::VectorXd Kv = K * v;
-  lam = v.dot(Kv) / v.dot(m.cwiseProduct(v));
+  return v.dot(Kv) / v.dot(m.cwiseProduct(v));
+}
+
+double Shell::first_frequency_rad_s(std::vector<double>* mode) const {
+  Eigen::VectorXd v;
+  const double lam = lowest_omega2(false, v, 500, 1e-13);
+  if (lam == -1) throw NumericalError("shell", "first frequency: singular tangent (unconstrained shell?)");
   if (mode) {
+    std::vector<int> map;
+    free_dof_map(map);
     mode->assign(3 * size_t(n_nodes()), 0.0);
     for (size_t i = 0; i < map.size(); ++i)
       if (map[i] >= 0) (*mode)[i] = v[map[i]];
   }
   return std::sqrt(std::max(lam, 0.0));
+}
+
+void Shell::update_omega1() {
+  // Tension-only tangent: positive definite on a pinned net under load (the exact one is
+  // indefinite under a point load, where compressed regions wrinkle, and its inverse iteration
+  // then finds no usable omega_1). 50 GPa pressure case: 680 rad/s here against 696 rad/s from
+  // the exact tangent (first_frequency_rad_s, a few ms later). Warm-started: a few iterations.
+  const double lam = lowest_omega2(true, omega1_mode_, 60, 1e-6);
+  omega1_ = lam > 0 ? std::sqrt(lam) : 0.0;
+  t_omega1_s_ = time_s_;
+  log::debug("shell: loaded omega_1 = ", omega1_, " rad/s (tension-only tangent) at t = ", time_s_, " s");
 }
 
 }  // namespace bd::shell

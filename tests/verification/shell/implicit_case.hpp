@@ -85,9 +85,11 @@ inline Run run(Shell& s, const std::string& load) {
   return r;
 }
 
-inline void compare(double E, const std::string& load, double spacing) {
+// implicit: "generalized_alpha" (one step per outer step, max_dt_s) or "auto" (which picks
+// generalized_alpha here and sub-steps it to omega_1 dt <= auto_max_omega1_dt).
+inline void compare(double E, const std::string& load, double spacing, const std::string& implicit = "generalized_alpha") {
   Quiet q;
-  Shell ex(net(E, "central_difference", spacing)), im(net(E, "generalized_alpha", spacing));
+  Shell ex(net(E, "central_difference", spacing)), im(net(E, implicit, spacing));
   const Run a = run(ex, load), b = run(im, load);
   const double w1 = im.first_frequency_rad_s();
   std::printf("%s E = %.3g GPa, %d nodes: mean deflection explicit %.5g m (%d sub-steps), implicit %.5g m, rel. diff %.2e; "
@@ -98,7 +100,12 @@ inline void compare(double E, const std::string& load, double spacing) {
               b.halvings);
   EXPECT_GT(a.mean_w, 0);
   EXPECT_NEAR(b.mean_w / a.mean_w, 1.0, 0.02) << load << " E " << E;
-  EXPECT_EQ(b.steps, long(std::ceil(2 * kRamp / kDtOuter))) << "one implicit step per outer step";
+  EXPECT_EQ(im.last_integrator(), "generalized_alpha");
+  EXPECT_EQ(b.halvings, 0);
+  const long n_outer = long(std::ceil(2 * kRamp / kDtOuter));
+  if (implicit == "generalized_alpha") EXPECT_EQ(b.steps, n_outer) << "one implicit step per outer step";
+  else std::printf("  auto: %ld implicit steps for %ld outer steps; last omega_1 of the step rule %.4g rad/s (omega_1 dt = %.3f per sub-step)\n",
+                   b.steps, n_outer, im.auto_omega1_rad_s(), im.auto_omega1_rad_s() * kDtOuter / im.last_substeps());
 }
 }  // namespace implicit_case
 
