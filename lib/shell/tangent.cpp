@@ -120,8 +120,8 @@ int Shell::solve_static(double rel_tol, int max_iter, const ExtraLoad& extra) {
           *v = v0;
           for (int i : touched) {
             const double g[3] = {px[i] - mx[i], py[i] - my[i], pz[i] - mz[i]};
-            for (int k = 0; k < 3; ++k)
-              if (map[3 * i + k] >= 0) tl.emplace_back(map[3 * i + k], col, -g[k] / (2 * eps));
+            for (int k = 0; k < 3; ++k)  // structural zeros skipped (a load on every node: n^2 of them)
+              if (map[3 * i + k] >= 0 && g[k] != 0) tl.emplace_back(map[3 * i + k], col, -g[k] / (2 * eps));
           }
         }
       Eigen::SparseMatrix<double> KL(nf, nf);

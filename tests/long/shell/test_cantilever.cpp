@@ -66,6 +66,16 @@ double roll_up(int n, int steps, double& reached) {
   // tangent (x_tip - x_prev) in the (e_u, e_n) plane; for the free-edge ghost rule this is the
   // rotation of the limit surface at the edge. Trapezoidal weights across the width.
   double M = 0;
+  // The reference is the plane elastica, so the strip is held in its rolling plane: a penalty
+  // spring k_v on every node's displacement along the width e_v. At nu = 0 the exact solution has
+  // no such displacement, so the penalty does no work on it (tip error unchanged to 3 digits for
+  // k_v = 1e3 ... 1e5 N/m, docs/shell.md). Without it the discrete strip drifts sideways (the
+  // single-diagonal lattice is not mirror-symmetric about the centre line: |u.e_v| up to 1.5 cm
+  // at 0.875 M_full) and the lowest eigenvalue of the total tangent, a width-direction mode at
+  // the free tip corners, crosses zero at 0.90 M_full on both meshes: Newton then fails there.
+  // The constant 1e-300 N marks every node as loaded, so that solve_static differentiates the
+  // penalty (it differentiates the extra load over the nodes that carry one).
+  constexpr double k_v = 1e4;
   const Shell::ExtraLoad moment = [&](const double* x, const double* y, const double* z, double* fx, double* fy, double* fz) {
     for (size_t p = 0; p < pairs.size(); ++p) {
       const double w = (p == 0 || p + 1 == pairs.size() ? 0.5 : 1.0) / (pairs.size() - 1);
@@ -75,6 +85,11 @@ double roll_up(int n, int steps, double& reached) {
       const Vec3 g = (M * w / r2) * (du * m.e_n - dn * m.e_u);  // M w dtheta/dd
       fx[a] += g.x(); fy[a] += g.y(); fz[a] += g.z();
       fx[c] -= g.x(); fy[c] -= g.y(); fz[c] -= g.z();
+    }
+    for (int i = 0; i < m.n_nodes(); ++i) {
+      const double dv = (x[i] - m.X_m[i]) * m.e_v.x() + (y[i] - m.Y_m[i]) * m.e_v.y() + (z[i] - m.Z_m[i]) * m.e_v.z();
+      const Vec3 f = -k_v * dv * m.e_v;
+      fx[i] += f.x() + 1e-300; fy[i] += f.y(); fz[i] += f.z();
     }
   };
   const double M_full = 2 * std::numbers::pi * st.EI() / st.L;
