@@ -50,7 +50,12 @@ coupling::NodeView barrier_nodes(Model& m, State& s) {
   if (m.shell) {
     auto& sh = *m.shell;
     v.x = sh.x_m.data(), v.y = sh.y_m.data(), v.z = sh.z_m.data();
-    v.vx = sh.vx_m_s.data(), v.vy = sh.vy_m_s.data(), v.vz = sh.vz_m_s.data();
+    // The velocity over the last shell step, (x_{n+1} - x_n)/dt, not the end-of-step velocity:
+    // the contact's dashpot and trapping-spring increment then see the velocity consistent with
+    // the positions, and the explicit limit 2 (sqrt(1 + zeta^2) - zeta)/omega that
+    // plan_shell_steps assumes holds (on the end-of-step velocity a critically damped contact is
+    // unstable from omega h = 0.48; docs/shell.md, "Contact forces in the explicit step").
+    v.vx = sh.vhx_m_s.data(), v.vy = sh.vhy_m_s.data(), v.vz = sh.vhz_m_s.data();
     v.m = sh.mass_kg().data();
   } else {
     v.x = m.rigid_x.data(), v.y = m.rigid_y.data(), v.z = m.rigid_z.data();
