@@ -90,6 +90,13 @@ struct FluidConfig {
   bool free_surface = false;        ///< mass-tracking free surface (Koerner et al. 2005)
   /// Fill-level band for cell conversion: filled at m > (1+k) rho, emptied at m < -k rho.
   double conversion_tolerance = 1e-3;
+  /// Populations an interface cell rebuilds at atmospheric density (docs/lbm.md "Free
+  /// surface"): "gas_side" (default) only those arriving from gas neighbours; "normal" also
+  /// those arriving from fluid neighbours that lie on the gas side of the interface plane,
+  /// n . (x_nb - x) >= 0 with n = -grad(fill) (Koerner et al. 2005; waLBerla's
+  /// NormalBasedKeepCenter). "normal" runs the coupled draft check past 3.45 s but makes the
+  /// fluid-only standard case diverge at 2.7 s (measured, docs/lbm.md), so it is not the default.
+  std::string surface_reconstruction = "gas_side";
   GeometryConfig geometry;
   /// Initial fluid boxes; without free surface the whole non-solid domain is liquid.
   std::vector<Box> initial_fluid;

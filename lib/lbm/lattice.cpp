@@ -36,6 +36,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   faces_ = g.faces;
   for (int f = 0; f < 6; ++f) wall_u_lu_[f] = conv.velocity_to_lu(g.wall_velocity_m_s[f]);
   outlet_xmax_ = free_surface_ && faces_[1] == Face::open;
+  normal_rec_ = free_surface_ && cfg.surface_reconstruction == "normal";
 
   // Collision parameters in lattice units.
   const auto& r = cfg.rheology;

@@ -165,6 +165,7 @@ class Lattice final : public LatticeBase {
   std::array<Face, 6> faces_;
   bool free_surface_;
   bool outlet_xmax_ = false;
+  bool normal_rec_ = false;  // FluidConfig::surface_reconstruction == "normal"
   double kappa_;
   double u_abort_ = 0.4;  // Mach watch (check_finite)
   double mass_out_ = 0.0;

@@ -164,6 +164,19 @@ double Lattice<T>::collide_brick_general(int b) {
           uz0 /= r;
         }
         double dm = 0.0;
+        // "normal" reconstruction: interface normal n = -grad(phi) by central differences
+        // (points to the gas); solid and open neighbours count with the cell's own fill.
+        const bool nrec = normal_rec_ && iface;
+        T nx = 0, ny = 0, nz = 0;
+        if (nrec) {
+          auto ph = [&](std::int64_t m) {
+            const int tt = flags_[m] & kTypeMask;
+            return tt == kGas ? T(0) : tt == kLiquid ? T(1) : tt == kInterface ? phi_[m] : phic;
+          };
+          nx = T(0.5) * (ph(c - 1) - ph(c + 1));
+          ny = T(0.5) * (ph(c - sx_) - ph(c + sx_));
+          nz = T(0.5) * (ph(c - sx_ * sy_) - ph(c + sx_ * sy_));
+        }
         for (int q = 1; q < Q; ++q) {
           const std::int64_t nb = c - off_[q];
           const std::uint8_t t = flags_[nb];
@@ -181,6 +194,13 @@ double Lattice<T>::collide_brick_general(int b) {
               const double dq = cx == cn ? in - o : (cx == 2 || cn == 1) ? in : -o;
               dm += 0.5 * (double(phic) + double(phi_[nb])) * dq;
             }
+          }
+          if (t == kLiquid || t == kInterface) {
+            // The neighbour x - e_q lies on the gas side when n . (-e_q) >= 0: its population
+            // is replaced by the atmospheric one (after the mass exchange above used it).
+            if (nrec && -(nx * T(ex[q]) + ny * T(ey[q]) + nz * T(ez[q])) >= T(0))
+              fr[q][v] = feq_shifted<T>(q, T(1), ux0, uy0, uz0) +
+                         feq_shifted<T>(qb, T(1), ux0, uy0, uz0) - out;
           } else if (t == kGas) {
             fr[q][v] = feq_shifted<T>(q, T(1), ux0, uy0, uz0) +
                        feq_shifted<T>(qb, T(1), ux0, uy0, uz0) - out;

@@ -31,6 +31,9 @@ Converter::Converter(const FluidConfig& cfg) {
   need_pos(mu, "fluid.rheology.mu", "Pa s");
   need_pos(cfg.u_max_expected_m_s, "fluid.u_max_expected_m_s", "m/s");
   need_pos(cfg.u_lattice_max, "fluid.u_lattice_max", "");
+  if (cfg.surface_reconstruction != "gas_side" && cfg.surface_reconstruction != "normal")
+    bad.push_back({"", "fluid.surface_reconstruction", cfg.surface_reconstruction,
+                   "one of gas_side, normal"});
   if (cfg.rheology.name != "newtonian" && cfg.rheology.name != "bingham_capped" &&
       cfg.rheology.name != "bingham_exact")
     bad.push_back({"", "fluid.rheology.name", cfg.rheology.name,

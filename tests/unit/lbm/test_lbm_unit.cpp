@@ -41,6 +41,21 @@ TEST(Converter, RejectsTauBelowBand) {
   EXPECT_THROW(Converter{c}, InputError);
 }
 
+TEST(Converter, RejectsUnknownSurfaceReconstruction) {
+  FluidConfig c;
+  c.rheology.name = "bingham_capped";  // paper debris at dx = 0.1 m: tau_pl = 0.51, valid
+  EXPECT_NO_THROW(Converter{c});
+  c.surface_reconstruction = "normal";
+  EXPECT_NO_THROW(Converter{c});
+  c.surface_reconstruction = "both";
+  try {
+    Converter{c};
+    ADD_FAILURE() << "no InputError for surface_reconstruction = both";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("surface_reconstruction"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Kernel, CollisionConservesMassAndAddsForceMomentum) {
   // Guo forcing (paper Eq. 3.3): collision keeps mass and adds exactly F to the momentum.
   double f[19];

@@ -61,6 +61,26 @@ TEST(FreeSurface, MassConservedEachStepAndInterfaceClosed) {
   EXPECT_GT(s.n_interface_cells(), 0);
 }
 
+TEST(FreeSurface, NormalReconstructionConservesMass) {
+  // Same case and reference as above with surface_reconstruction = "normal": the rebuilt
+  // populations change densities, not the mass exchange, so the total stays constant.
+  Quiet q;
+  FluidConfig c = dam_break(16, 2e-5, "double", "newtonian");
+  c.surface_reconstruction = "normal";
+  Solver s(c);
+  const double m0 = s.fluid_mass_lu();
+  double worst = 0;
+  int contacts = 0;
+  for (int n = 0; n < 600; ++n) {
+    const double before = s.fluid_mass_lu();
+    s.step();
+    worst = std::max(worst, std::abs(s.fluid_mass_lu() - before) / m0);
+    contacts += s.count_gas_liquid_contacts();
+  }
+  EXPECT_LT(worst, 1e-12);  // VERIFICATION.md: 1e-12 relative per step (double)
+  EXPECT_EQ(contacts, 0);
+}
+
 TEST(FreeSurface, OutletCountsTheMassLeaving) {
   // Tilted open channel, lattice units, double: a block released against the closed x- end
   // runs out through the open x+ face (zero-gradient outflow, stream.cpp). Reference: mass is
@@ -96,7 +116,12 @@ TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
   Quiet q;
   const int a = 24;
   const double g = 2e-5;
-  Solver s(dam_break(a, g, GetParam(), "newtonian"));
+  // Parameter "precision" or "precision:reconstruction" (FluidConfig::surface_reconstruction).
+  const std::string par = GetParam();
+  const auto colon = par.find(':');
+  FluidConfig cfg = dam_break(a, g, par.substr(0, colon), "newtonian");
+  if (colon != std::string::npos) cfg.surface_reconstruction = par.substr(colon + 1);
+  Solver s(cfg);
   const double tz = std::sqrt(2 * g / a), th = std::sqrt(g / a);  // T = t tz, tau = t th
   std::vector<double> t, Z, H;
   const int steps = int(3.5 / th) + 1;
@@ -147,7 +172,14 @@ TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
   EXPECT_LT(worst_h, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(Precision, DamBreak, ::testing::Values("double", "float"));
+INSTANTIATE_TEST_SUITE_P(Precision, DamBreak,
+                         ::testing::Values("double", "float", "double:normal", "float:normal"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n)
+                             if (ch == ':') ch = '_';
+                           return n;
+                         });
 
 // The standing gravity wave runs under the long label (tests/long/lbm/test_gravity_wave.cpp):
 // it needs a 128-cell wavelength to meet the 2 % tolerance (docs/lbm.md).
