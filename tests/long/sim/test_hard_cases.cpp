@@ -150,6 +150,12 @@ TEST_P(HardCases, FinishesConservedOrStopsNamingTheModule) {
   EXPECT_TRUE(std::isfinite(ek) && std::isfinite(es));
   EXPECT_GT(released, 0.0) << "the debris must have descended";
   EXPECT_LE(ek + es, 1.01 * released + 1e3) << "energy not bounded by the released potential energy";
+  // A grain deep in the net is a broken contact, not an inaccurate one: the 0.05 GPa barrier once
+  // finished with exit 0 and a grain-node overlap of 0.81 r (docs/shell.md, "Contact forces in the
+  // explicit step"). Limit: twice SPEC's 5 % accuracy target for the standard case, so that hard
+  // cases keep the slack of their harsher loading while a broken contact fails.
+  if (r.meta.conservation.has("max_overlap_barrier_over_radius"))
+    EXPECT_LE(r.meta.conservation.get("max_overlap_barrier_over_radius", 0.0), 0.10) << "grain-barrier overlap";
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, HardCases, ::testing::ValuesIn(kCases),
