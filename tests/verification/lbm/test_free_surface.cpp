@@ -42,18 +42,28 @@ double interp(const std::vector<double>& t, const std::vector<double>& v, double
 }
 }  // namespace
 
-TEST(FreeSurface, MassConservedEachStepAndInterfaceClosed) {
-  Quiet q;
-  Solver s(dam_break(16, 2e-5, "double", "newtonian"));
+namespace {
+// 600 steps of solver s: the largest relative change of the fluid mass in one step, and the
+// gas-liquid contacts summed over the steps.
+void run_mass_budget(Solver& s, double& worst, int& contacts) {
   const double m0 = s.fluid_mass_lu();
-  double worst = 0;
-  int contacts = 0;
+  worst = 0;
+  contacts = 0;
   for (int n = 0; n < 600; ++n) {
     const double before = s.fluid_mass_lu();
     s.step();
     worst = std::max(worst, std::abs(s.fluid_mass_lu() - before) / m0);
     contacts += s.count_gas_liquid_contacts();
   }
+}
+}  // namespace
+
+TEST(FreeSurface, MassConservedEachStepAndInterfaceClosed) {
+  Quiet q;
+  Solver s(dam_break(16, 2e-5, "double", "newtonian"));
+  double worst = 0;
+  int contacts = 0;
+  run_mass_budget(s, worst, contacts);
   // VERIFICATION.md: liquid + interface + excess mass constant to 1e-12 relative per step
   // (double); no gas cell touches a liquid cell (the interface layer is closed).
   EXPECT_LT(worst, 1e-12);
@@ -68,15 +78,9 @@ TEST(FreeSurface, NormalReconstructionConservesMass) {
   FluidConfig c = dam_break(16, 2e-5, "double", "newtonian");
   c.surface_reconstruction = "normal";
   Solver s(c);
-  const double m0 = s.fluid_mass_lu();
   double worst = 0;
   int contacts = 0;
-  for (int n = 0; n < 600; ++n) {
-    const double before = s.fluid_mass_lu();
-    s.step();
-    worst = std::max(worst, std::abs(s.fluid_mass_lu() - before) / m0);
-    contacts += s.count_gas_liquid_contacts();
-  }
+  run_mass_budget(s, worst, contacts);
   EXPECT_LT(worst, 1e-12);  // VERIFICATION.md: 1e-12 relative per step (double)
   EXPECT_EQ(contacts, 0);
 }
