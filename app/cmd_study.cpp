@@ -114,13 +114,13 @@ void execute(const StudyArgs& a) {
     // the rung's values are the members' means, its cost the mean member wall time.
     std::vector<bd::io::Scalars> member_values;
     double wall_sum = 0;
+    if (a.seeds > 1) fs::create_directories(a.out + "/" + rung.folder);
     for (int j = 0; j < a.seeds; ++j) {
       std::vector<std::string> msets = sets;
       std::string folder = a.out + "/" + rung.folder;
       if (a.seeds > 1) {
         msets.push_back("grains.seed=" + std::to_string(seed0 + j));
         folder += "/seed_" + std::to_string(seed0 + j);
-        fs::create_directories(a.out + "/" + rung.folder);
       }
       MemberOutcome o;
       try {

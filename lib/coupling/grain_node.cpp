@@ -132,10 +132,7 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
   GrainNodeTotals tot;
   ++stamp_;
   if (nv.n == 0) return tot;
-  if (grains_moved || static_cast<int>(xs_.size()) != nv.n || nodes_left_skin(nv)) {
-    if (static_cast<int>(xs_.size()) != nv.n) xs_.resize(nv.n), ys_.resize(nv.n), zs_.resize(nv.n);
-    search(g, nv);
-  }
+  if (grains_moved || nodes_left_skin(nv)) search(g, nv);
   for (const auto& pr : cand_) {
     const int gi = pr[0], nd = pr[1];
     const Vec3& xg = g.x[gi];

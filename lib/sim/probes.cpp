@@ -128,22 +128,24 @@ void Recorder::update_surface() {
   std::fill(surf_x_.begin(), surf_x_.end(), 0.0);
   std::fill(surf_n_.begin(), surf_n_.end(), 0);
   for (int i = 0; i < n; ++i) {
-    const int a = static_cast<int>(std::floor((sh.y_m[i] - surf_y0_) / surf_h_));
-    const int b = static_cast<int>(std::floor((sh.z_m[i] - surf_z0_) / surf_h_));
-    if (a < 0 || b < 0 || a >= surf_ny_ || b >= surf_nz_ || !std::isfinite(sh.x_m[i])) continue;
-    surf_x_[static_cast<size_t>(b) * surf_ny_ + a] += sh.x_m[i];
-    ++surf_n_[static_cast<size_t>(b) * surf_ny_ + a];
+    const long k = surf_bin(sh.y_m[i], sh.z_m[i]);
+    if (k < 0 || !std::isfinite(sh.x_m[i])) continue;
+    surf_x_[size_t(k)] += sh.x_m[i];
+    ++surf_n_[size_t(k)];
   }
   for (size_t k = 0; k < surf_x_.size(); ++k) surf_x_[k] = surf_n_[k] ? surf_x_[k] / surf_n_[k] : m_.barrier_x_m;
 }
 
+long Recorder::surf_bin(double y, double z) const {
+  const double a = std::floor((y - surf_y0_) / surf_h_), b = std::floor((z - surf_z0_) / surf_h_);
+  if (!(a >= 0 && b >= 0 && a < surf_ny_ && b < surf_nz_)) return -1;  // also NaN
+  return static_cast<long>(b) * surf_ny_ + static_cast<long>(a);
+}
+
 bool Recorder::upstream(const Vec3& p) const {
   if (!m_.scene.barrier) return true;
-  if (surf_ny_ == 0) return p.x() < m_.barrier_x_m;
-  const int a = static_cast<int>(std::floor((p.y() - surf_y0_) / surf_h_));
-  const int b = static_cast<int>(std::floor((p.z() - surf_z0_) / surf_h_));
-  if (a < 0 || b < 0 || a >= surf_ny_ || b >= surf_nz_) return p.x() < m_.barrier_x_m;
-  return p.x() < surf_x_[static_cast<size_t>(b) * surf_ny_ + a];
+  const long k = surf_ny_ ? surf_bin(p.y(), p.z()) : -1;
+  return p.x() < (k < 0 ? m_.barrier_x_m : surf_x_[size_t(k)]);
 }
 
 Recorder::FluidScan Recorder::scan_fluid() const {

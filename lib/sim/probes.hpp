@@ -37,6 +37,7 @@ class Recorder {
   // bin; empty bins and points outside the map use the undeformed plane), refreshed per sample.
   void update_surface();
   bool upstream(const Vec3& p) const;
+  long surf_bin(double y, double z) const;  // bin of the map holding (y, z); -1 outside
   double surf_y0_ = 0, surf_z0_ = 0, surf_h_ = 1;
   int surf_ny_ = 0, surf_nz_ = 0;
   std::vector<double> surf_x_;
