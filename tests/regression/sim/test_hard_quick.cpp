@@ -174,12 +174,18 @@ TEST(Watchdog, NanShellNodeNamesShell) {
 // DEM step exceedance (the grains' CFL): a grain moving a large part of its radius in one step
 // can jump deep into a contact unseen. lib/dem reports |v| dt > 0.5 r (dem::Config::
 // step_travel_limit: half a radius per step reaches the overlap blow-up limit 0.5 in one step).
-TEST(Watchdog, GrainStepExceedanceNamesDem) {
-  log::ScopedLevel quiet(log::Level::warn);
+// Both cases: ten grains of the small rigid-barrier scene, grain 0 given `radii` radii per step
+// along x, then one DEM step.
+static void step_grain_at(double radii) {
   sim::Model m = model_of("catalogs/examples/grains_rigid_barrier.toml", {"grains.count=10"});
   auto& G = m.grains->grains();
-  G.v[0] = Vec3(2.0 * G.r[0] / m.dt_dem_s, 0.0, 0.0);  // two radii per step
-  const auto e = numerical_error_of([&] { m.grains->step(m.dt_dem_s); });
+  G.v[0] = Vec3(radii * G.r[0] / m.dt_dem_s, 0.0, 0.0);
+  m.grains->step(m.dt_dem_s);
+}
+
+TEST(Watchdog, GrainStepExceedanceNamesDem) {
+  log::ScopedLevel quiet(log::Level::warn);
+  const auto e = numerical_error_of([] { step_grain_at(2.0); });
   EXPECT_EQ(e.module(), "dem");
   EXPECT_TRUE(has(e.cause(), "radii in one step")) << e.cause();
 }
@@ -187,8 +193,5 @@ TEST(Watchdog, GrainStepExceedanceNamesDem) {
 // The same watchdog stays quiet below its limit: 0.3 radii per step is fast but legal.
 TEST(Watchdog, GrainStepBelowLimitRuns) {
   log::ScopedLevel quiet(log::Level::warn);
-  sim::Model m = model_of("catalogs/examples/grains_rigid_barrier.toml", {"grains.count=10"});
-  auto& G = m.grains->grains();
-  G.v[0] = Vec3(0.3 * G.r[0] / m.dt_dem_s, 0.0, 0.0);
-  EXPECT_NO_THROW(m.grains->step(m.dt_dem_s));
+  EXPECT_NO_THROW(step_grain_at(0.3));
 }
