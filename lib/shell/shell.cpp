@@ -53,7 +53,6 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
   X0_ = mesh_.X_m; Y0_ = mesh_.Y_m; Z0_ = mesh_.Z_m;
   xc_.resize(nc); yc_.resize(nc); zc_.resize(nc);
   fcx_.resize(nc); fcy_.resize(nc); fcz_.resize(nc);
-  fe_.resize(size_t(ne) * 36); ue_m_.resize(ne); ue_b_.resize(ne);
   expand_to_control(mesh_, X0_.data(), Y0_.data(), Z0_.data(), xc_.data(), yc_.data(), zc_.data());
 
   // Reference geometry, per-element material, lumped mass (rho h A_e / 3 to each corner).
@@ -80,17 +79,29 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
   ref_b_.resize(size_t(nb) * nq);
   mat_b_.resize(nb);
   for (int e = 0; e < ne; ++e) set_batch_lane(e);
-  // Incidence lists control point -> element-local slots (for a lock-free gather).
-  inc_ptr_.assign(nc + 1, 0);
+  // Gather indices per batch lane and the incidence lists control point -> force slots in fb_
+  // (ascending element order), for internal_forces.
+  fb_.resize(nb);
+  gidx_.resize(size_t(nb) * kPatchSize * kBatch);
+  for (int b = 0; b < nb; ++b)
+    for (int q = 0; q < kPatchSize; ++q)
+      for (int l = 0; l < kBatch; ++l)
+        gidx_[(size_t(b) * kPatchSize + q) * kBatch + l] = mesh_.patch[std::min(b * kBatch + l, ne - 1)][q];
+  fb_ptr_.assign(nc + 1, 0);
   for (const auto& p : mesh_.patch)
-    for (int c : p) ++inc_ptr_[c + 1];
-  for (int c = 0; c < nc; ++c) inc_ptr_[c + 1] += inc_ptr_[c];
-  inc_ref_.resize(inc_ptr_[nc]);
+    for (int c : p) ++fb_ptr_[c + 1];
+  for (int c = 0; c < nc; ++c) fb_ptr_[c + 1] += fb_ptr_[c];
+  fb_off_.resize(fb_ptr_[nc]);
   {
-    std::vector<int> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+    std::vector<int> fill(fb_ptr_.begin(), fb_ptr_.end() - 1);
     for (int e = 0; e < ne; ++e)
-      for (int q = 0; q < kPatchSize; ++q) inc_ref_[fill[mesh_.patch[e][q]]++] = e * kPatchSize + q;
+      for (int q = 0; q < kPatchSize; ++q)
+        fb_off_[fill[mesh_.patch[e][q]]++] = ((e / kBatch * kPatchSize + q) * 3) * kBatch + e % kBatch;
   }
+  inv_mass_.assign(nn, 0.0);
+  for (int i = 0; i < nn; ++i) inv_mass_[i] = mesh_.fixed[i] ? 0.0 : 1.0 / mass_[i];
+  for (int i = 0; i < nn; ++i)
+    if (!mesh_.fixed[i]) free_nodes_.push_back(i);
 
   node_elem_.assign(nn, -1);
   node_corner_.assign(nn, 0);
@@ -148,24 +159,57 @@ int Shell::free_dof_map(std::vector<int>& map) const {
   return n;
 }
 
+void Shell::tangent_times(const Eigen::VectorXd& u, Eigen::VectorXd& Ku) const {
+  // Central difference of the exact internal force along u: K u = (f(x + d u) - f(x - d u)) / 2d
+  // + O(d^2). d moves the node with the largest |u| by kTangentFdStep of the node spacing: the
+  // truncation error is ~(d / h_e)^2 ~ 1e-10 relative, the round-off of the forces ~1e-16 times
+  // (strain / 1e-5), and the rounding of x + d u (|x| ~ 30 m) ~1e-9 relative.
+  constexpr double kTangentFdStep = 1e-5;
+  const int nn = n_nodes(), nfn = int(free_nodes_.size());
+  Ku.setZero(3 * nfn);
+  const double umax = u.size() ? u.cwiseAbs().maxCoeff() : 0.0;
+  if (!(umax > 0)) return;
+  const double d = kTangentFdStep * (mesh_.spacing_m > 0 ? mesh_.spacing_m : 1.0) / umax;
+  kv_scratch_.resize(size_t(12) * nn);
+  double* p[6];
+  for (int k = 0; k < 6; ++k) p[k] = &kv_scratch_[size_t(k) * nn];
+  double* f[6];
+  for (int k = 0; k < 6; ++k) f[k] = &kv_scratch_[size_t(6 + k) * nn];
+  for (int s = 0; s < 2; ++s) {
+    const double sd = s == 0 ? d : -d;
+    double *px = p[3 * s], *py = p[3 * s + 1], *pz = p[3 * s + 2];
+    std::copy(x_m.begin(), x_m.end(), px);
+    std::copy(y_m.begin(), y_m.end(), py);
+    std::copy(z_m.begin(), z_m.end(), pz);
+    for (int k = 0; k < nfn; ++k) {
+      const int i = free_nodes_[k];
+      px[i] += sd * u[3 * k]; py[i] += sd * u[3 * k + 1]; pz[i] += sd * u[3 * k + 2];
+    }
+    internal_forces(px, py, pz, f[3 * s], f[3 * s + 1], f[3 * s + 2], nullptr, nullptr, nullptr);
+  }
+  const double inv = 0.5 / d;
+  for (int k = 0; k < nfn; ++k) {
+    const int i = free_nodes_[k];
+    for (int c = 0; c < 3; ++c) Ku[3 * k + c] = inv * (f[c][i] - f[3 + c][i]);
+  }
+}
+
 void Shell::update_stable_dt() {
-  // Largest eigenvalue of M^-1 K on the free DOFs: power iteration on M^-1/2 K M^-1/2 with the
-  // assembled tangent; the Rayleigh quotient approaches omega_max^2 from below, so a 5 % margin
+  // Largest eigenvalue of M^-1 K on the free DOFs: power iteration on M^-1/2 K M^-1/2, matrix
+  // free (K u by central differences of the internal force, tangent_times: two force
+  // evaluations per iteration instead of assembling the sparse tangent, which cost ~20 warm
+  // iterations' worth); the Rayleigh quotient approaches omega_max^2 from below, so a 5 % margin
   // is added before the safety factor.
-  std::vector<int> map;
-  const int nf = free_dof_map(map);
+  const int nfn = int(free_nodes_.size()), nf = 3 * nfn;
   if (nf == 0) { dt_stable_s_ = 1e30; omega_max_ = 0; return; }
-  const Eigen::SparseMatrix<double> K = tangent_stiffness(x_m.data(), y_m.data(), z_m.data(), map, nf);
   Eigen::VectorXd minv_sqrt(nf);
-  for (int i = 0; i < n_nodes(); ++i)
-    for (int k = 0; k < 3; ++k)
-      if (map[3 * i + k] >= 0) minv_sqrt[map[3 * i + k]] = 1.0 / std::sqrt(mass_[i]);
+  for (int k = 0; k < nfn; ++k) minv_sqrt.segment<3>(3 * k).setConstant(1.0 / std::sqrt(mass_[free_nodes_[k]]));
   // Start from the previous eigenvector when there is one (the mode moves little between
   // measurements), mixed with 1 % of a fixed random vector so that a new, orthogonal maximum is
   // still found; a cold start needs 30-300 iterations, a warm one a few.
   std::mt19937 gen(12345);
   std::uniform_real_distribution<double> U(-1, 1);
-  Eigen::VectorXd v(nf);
+  Eigen::VectorXd v(nf), u(nf), w(nf);
   for (int i = 0; i < nf; ++i) v[i] = U(gen);
   v.normalize();
   const bool warm = omega_mode_.size() == nf;
@@ -174,7 +218,9 @@ void Shell::update_stable_dt() {
   const int min_it = warm ? 3 : 30;
   int it = 0;
   for (; it < 300; ++it) {
-    Eigen::VectorXd w = minv_sqrt.cwiseProduct(K * minv_sqrt.cwiseProduct(v));
+    u = minv_sqrt.cwiseProduct(v);
+    tangent_times(u, w);
+    w.array() *= minv_sqrt.array();
     const double l = v.dot(w);
     v = w.normalized();
     if (it > min_it && std::abs(l - lam) < 1e-6 * std::abs(l)) { lam = l; break; }
@@ -198,58 +244,48 @@ void Shell::internal_forces(const double* x, const double* y, const double* z, d
                             double* fz, double* U_membrane, double* U_bending, double* U_rim) const {
   const int ne = n_elements(), nc = mesh_.n_control(), nn = n_nodes(), nq = qt_.rule.n;
   expand_to_control(mesh_, x, y, z, xc_.data(), yc_.data(), zc_.data());
-  double um = 0, ub = 0, ur = 0;
-  const int nb = (ne + kBatch - 1) / kBatch;
-  // One thread (every realistic barrier, see kParallelElements): element forces are added to
-  // the control points directly. Threads: per-element forces into fe_, then a lock-free gather
-  // over the incidence lists.
-  const bool par = ne >= kParallelElements;
-  if (!par) {
-    std::fill(fcx_.begin(), fcx_.end(), 0.0);
-    std::fill(fcy_.begin(), fcy_.end(), 0.0);
-    std::fill(fcz_.begin(), fcz_.end(), 0.0);
-  }
-#pragma omp parallel for schedule(static) reduction(+ : um, ub, ur) if (par)
-  for (int bch = 0; bch < nb; ++bch) {
-    // kBatch elements at once (SIMD lanes); lanes past the last element repeat it.
-    alignas(64) double xe[kPatchSize][3][kBatch], fe[kPatchSize][3][kBatch];
+  const int nb = int(fb_.size());
+  const double *xc = xc_.data(), *yc = yc_.data(), *zc = zc_.data();
+  // kBatch elements at once (SIMD lanes): gather the 12 control points of each lane (one
+  // contiguous index row per patch slot), evaluate, and leave the forces in fb_[bch].
+  auto batch = [&](int bch, double& um, double& ub, double& ur) {
+    alignas(64) double xe[kPatchSize][3][kBatch];
     alignas(64) double a[kBatch], b[kBatch];
+    const int* ix = &gidx_[size_t(bch) * kPatchSize * kBatch];
+    for (int q = 0; q < kPatchSize; ++q)
+#pragma omp simd
+      for (int l = 0; l < kBatch; ++l) {
+        const int c = ix[q * kBatch + l];
+        xe[q][0][l] = xc[c]; xe[q][1][l] = yc[c]; xe[q][2][l] = zc[c];
+      }
+    element_forces_batch(qt_, &ref_b_[size_t(bch) * nq], mat_b_[bch], xe, fb_[bch].f, a, b);
     const int e0 = bch * kBatch, nl = std::min(kBatch, ne - e0);
-    for (int l = 0; l < kBatch; ++l) {
-      const auto& p = mesh_.patch[e0 + std::min(l, nl - 1)];
-      for (int q = 0; q < kPatchSize; ++q) {
-        const int c = p[q];
-        xe[q][0][l] = xc_[c]; xe[q][1][l] = yc_[c]; xe[q][2][l] = zc_[c];
-      }
-    }
-    element_forces_batch(qt_, &ref_b_[size_t(bch) * nq], mat_b_[bch], xe, fe, a, b);
     for (int l = 0; l < nl; ++l) {
-      const int e = e0 + l;
-      if (par) {
-        double* out = &fe_[size_t(e) * 36];
-        for (int q = 0; q < kPatchSize; ++q) {
-          out[3 * q] = fe[q][0][l]; out[3 * q + 1] = fe[q][1][l]; out[3 * q + 2] = fe[q][2][l];
-        }
-      } else {
-        const auto& p = mesh_.patch[e];
-        for (int q = 0; q < kPatchSize; ++q) {
-          const int c = p[q];
-          fcx_[c] += fe[q][0][l]; fcy_[c] += fe[q][1][l]; fcz_[c] += fe[q][2][l];
-        }
-      }
-      ue_m_[e] = a[l]; ue_b_[e] = b[l];
       um += a[l]; ub += b[l];
-      if (mesh_.rim[e]) ur += a[l];
+      if (mesh_.rim[e0 + l]) ur += a[l];
     }
-  }
-#pragma omp parallel for schedule(static) if (nc >= kParallelNodes)
-  for (int c = 0; c < (par ? nc : 0); ++c) {
+  };
+  // Sum of the element forces on control point c over its incidences (ascending element order).
+  const double* F = &fb_[0].f[0][0][0];
+  auto gather = [&](int c) {
     double sx = 0, sy = 0, sz = 0;
-    for (int k = inc_ptr_[c]; k < inc_ptr_[c + 1]; ++k) {
-      const double* f = &fe_[size_t(inc_ref_[k]) * 3];
-      sx += f[0]; sy += f[1]; sz += f[2];
+    for (int k = fb_ptr_[c]; k < fb_ptr_[c + 1]; ++k) {
+      const double* f = F + fb_off_[k];
+      sx += f[0]; sy += f[kBatch]; sz += f[2 * kBatch];
     }
     fcx_[c] = sx; fcy_[c] = sy; fcz_[c] = sz;
+  };
+  double um = 0, ub = 0, ur = 0;
+  // Threads only pay on very large meshes (kParallelElements); below, no OpenMP region at all
+  // (an if(false) region still costs a runtime call per loop).
+  if (ne >= kParallelElements) {
+#pragma omp parallel for schedule(static) reduction(+ : um, ub, ur)
+    for (int bch = 0; bch < nb; ++bch) batch(bch, um, ub, ur);
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < nc; ++c) gather(c);
+  } else {
+    for (int bch = 0; bch < nb; ++bch) batch(bch, um, ub, ur);
+    for (int c = 0; c < nc; ++c) gather(c);
   }
   std::copy(fcx_.begin(), fcx_.begin() + nn, fx);
   std::copy(fcy_.begin(), fcy_.begin() + nn, fy);
@@ -266,6 +302,13 @@ void Shell::internal_forces(const double* x, const double* y, const double* z, d
 }
 
 void Shell::check_state(const char* where) const {
+  // Fast test first (every advance() call): v * 0 is 0 for finite v and NaN for NaN or Inf, and
+  // a sum of zeros cannot overflow, so the sum is 0 exactly when every value is finite.
+  const int nn = n_nodes();
+  double z = 0;
+  for (int i = 0; i < nn; ++i)
+    z += (x_m[i] + y_m[i] + z_m[i] + vx_m_s[i] + vy_m_s[i] + vz_m_s[i]) * 0.0;
+  if (z == 0) return;
   for (int i = 0; i < n_nodes(); ++i) {
     const double s = x_m[i] + y_m[i] + z_m[i] + vx_m_s[i] + vy_m_s[i] + vz_m_s[i];
     if (!std::isfinite(s))
@@ -338,15 +381,19 @@ void Shell::step_with(const std::string& scheme, double dt) {
 }
 
 void Shell::step_explicit(double dt) {
-  const int nn = n_nodes();
+  // Per-node loops without branches or divisions: inv_mass_ is 0 at fixed nodes (so their
+  // accelerations stay 0), and the position/velocity updates run over the free nodes only, so
+  // fixed nodes never move whatever their velocity arrays hold.
+  const int nn = n_nodes(), nfree = int(free_nodes_.size());
+  const double* im = inv_mass_.data();
+  const int* fr = free_nodes_.data();
   if (!forces_valid_) {
     internal_forces(x_m.data(), y_m.data(), z_m.data(), fx_int_.data(), fy_int_.data(), fz_int_.data(),
                     nullptr, nullptr, nullptr);
     for (int i = 0; i < nn; ++i) {
-      const double im = mesh_.fixed[i] ? 0.0 : 1.0 / mass_[i];
-      ax_[i] = im * (fx_ext_N[i] - fx_int_[i] - alpha_ * mass_[i] * vx_m_s[i]);
-      ay_[i] = im * (fy_ext_N[i] - fy_int_[i] - alpha_ * mass_[i] * vy_m_s[i]);
-      az_[i] = im * (fz_ext_N[i] - fz_int_[i] - alpha_ * mass_[i] * vz_m_s[i]);
+      ax_[i] = im[i] * (fx_ext_N[i] - fx_int_[i] - alpha_ * mass_[i] * vx_m_s[i]);
+      ay_[i] = im[i] * (fy_ext_N[i] - fy_int_[i] - alpha_ * mass_[i] * vy_m_s[i]);
+      az_[i] = im[i] * (fz_ext_N[i] - fz_int_[i] - alpha_ * mass_[i] * vz_m_s[i]);
     }
     forces_valid_ = true;
   } else {
@@ -356,24 +403,25 @@ void Shell::step_explicit(double dt) {
     // Then v_{n+1/2} = v_{n-1/2} + dt a(x_n) with the force at x_n, as in the leapfrog form of
     // the central difference. Without this the force of x_n acted first at x_{n+1}: a one-step
     // lag that makes a stiff undamped spring (the grain-node trapping spring) unstable at any
-    // step (|z| = sqrt(1 + (omega dt)^2) per step; docs/shell.md).
+    // step (|z| = sqrt(1 + (omega dt)^2) per step; docs/shell.md). (An unchanged force adds 0.)
     const double h0 = 0.5 * dt_last_explicit_;
-    for (int i = 0; i < nn; ++i) {
-      if (mesh_.fixed[i]) continue;
-      const double im = 1.0 / mass_[i];
-      const double dx = im * (fx_ext_N[i] - fxa_[i]), dy = im * (fy_ext_N[i] - fya_[i]), dz = im * (fz_ext_N[i] - fza_[i]);
-      if (dx == 0 && dy == 0 && dz == 0) continue;
+    for (int k = 0; k < nfree; ++k) {
+      const int i = fr[k];
+      const double dx = im[i] * (fx_ext_N[i] - fxa_[i]), dy = im[i] * (fy_ext_N[i] - fya_[i]),
+                   dz = im[i] * (fz_ext_N[i] - fza_[i]);
       vx_m_s[i] += h0 * dx; vy_m_s[i] += h0 * dy; vz_m_s[i] += h0 * dz;
       ax_[i] += dx; ay_[i] += dy; az_[i] += dz;
     }
   }
   // Velocity-Verlet form of the central difference scheme; external forces held over the step.
+  std::copy(fx_ext_N.begin(), fx_ext_N.end(), fxa_.begin());
+  std::copy(fy_ext_N.begin(), fy_ext_N.end(), fya_.begin());
+  std::copy(fz_ext_N.begin(), fz_ext_N.end(), fza_.begin());
+  const double hdt = 0.5 * dt;
   double wext = 0;
-#pragma omp parallel for schedule(static) reduction(+ : wext) if (nn >= kParallelNodes)
-  for (int i = 0; i < nn; ++i) {
-    fxa_[i] = fx_ext_N[i]; fya_[i] = fy_ext_N[i]; fza_[i] = fz_ext_N[i];
-    if (mesh_.fixed[i]) continue;
-    vx_m_s[i] += 0.5 * dt * ax_[i]; vy_m_s[i] += 0.5 * dt * ay_[i]; vz_m_s[i] += 0.5 * dt * az_[i];
+  for (int k = 0; k < nfree; ++k) {
+    const int i = fr[k];
+    vx_m_s[i] += hdt * ax_[i]; vy_m_s[i] += hdt * ay_[i]; vz_m_s[i] += hdt * az_[i];
     vhx_m_s[i] = vx_m_s[i]; vhy_m_s[i] = vy_m_s[i]; vhz_m_s[i] = vz_m_s[i];
     const double dx = dt * vx_m_s[i], dy = dt * vy_m_s[i], dz = dt * vz_m_s[i];
     x_m[i] += dx; y_m[i] += dy; z_m[i] += dz;
@@ -386,20 +434,19 @@ void Shell::step_explicit(double dt) {
                   nullptr, nullptr, nullptr);
   const double bdt = beta_ / dt, h = 0.5 * dt, den = 1.0 / (1 + alpha_ * h);
   double wd = 0;
-#pragma omp parallel for schedule(static) reduction(+ : wd) if (nn >= kParallelNodes)
-  for (int i = 0; i < nn; ++i) {
-    if (mesh_.fixed[i]) { ax_[i] = ay_[i] = az_[i] = 0; continue; }
-    const double m = mass_[i], im = 1.0 / m;
+  for (int k = 0; k < nfree; ++k) {
+    const int i = fr[k];
+    const double m = mass_[i], imi = im[i];
     // Stiffness-proportional damping beta K v ~ beta (f_int,n+1 - f_int,n)/dt.
     const double bx = bdt * (fx_int_[i] - fx_prev_[i]), by = bdt * (fy_int_[i] - fy_prev_[i]),
                  bz = bdt * (fz_int_[i] - fz_prev_[i]);
     const double vhx = vx_m_s[i], vhy = vy_m_s[i], vhz = vz_m_s[i];
-    vx_m_s[i] = (vhx + h * im * (fx_ext_N[i] - fx_int_[i] - bx)) * den;
-    vy_m_s[i] = (vhy + h * im * (fy_ext_N[i] - fy_int_[i] - by)) * den;
-    vz_m_s[i] = (vhz + h * im * (fz_ext_N[i] - fz_int_[i] - bz)) * den;
-    ax_[i] = im * (fx_ext_N[i] - fx_int_[i] - bx) - alpha_ * vx_m_s[i];
-    ay_[i] = im * (fy_ext_N[i] - fy_int_[i] - by) - alpha_ * vy_m_s[i];
-    az_[i] = im * (fz_ext_N[i] - fz_int_[i] - bz) - alpha_ * vz_m_s[i];
+    vx_m_s[i] = (vhx + h * imi * (fx_ext_N[i] - fx_int_[i] - bx)) * den;
+    vy_m_s[i] = (vhy + h * imi * (fy_ext_N[i] - fy_int_[i] - by)) * den;
+    vz_m_s[i] = (vhz + h * imi * (fz_ext_N[i] - fz_int_[i] - bz)) * den;
+    ax_[i] = imi * (fx_ext_N[i] - fx_int_[i] - bx) - alpha_ * vx_m_s[i];
+    ay_[i] = imi * (fy_ext_N[i] - fy_int_[i] - by) - alpha_ * vy_m_s[i];
+    az_[i] = imi * (fz_ext_N[i] - fz_int_[i] - bz) - alpha_ * vz_m_s[i];
     wd += dt * (alpha_ * m * (vhx * vhx + vhy * vhy + vhz * vhz) + bx * vhx + by * vhy + bz * vhz);
   }
   work_damp_ += wd;
@@ -413,7 +460,10 @@ void Shell::set_element_material(int e, double h, double E) {
   double Ae = 0;
   for (int q = 0; q < nq; ++q) Ae += ref_[size_t(e) * nq + q].dA_m2;
   const double h_old = mat_[e].Cm > 0 ? std::sqrt(12 * mat_[e].Db / mat_[e].Cm) : 0.0;
-  for (int k : mesh_.tri[e]) mass_[k] += rho * (h - h_old) * Ae / 3.0;
+  for (int k : mesh_.tri[e]) {
+    mass_[k] += rho * (h - h_old) * Ae / 3.0;
+    inv_mass_[k] = mesh_.fixed[k] ? 0.0 : 1.0 / mass_[k];
+  }
   mat_[e] = {E * h / (1 - nu * nu), E * h * h * h / (12 * (1 - nu * nu)), nu};
   set_batch_lane(e);
   dt_stable_s_ = 0;

@@ -155,8 +155,13 @@ class Shell {
     if (dt_stable_s_ <= 0) update_stable_dt();
     return dt_stable_s_;
   }
-  /// Re-measure omega_max at the current state (e.g. after large deformation).
+  /// Re-measure omega_max at the current state (e.g. after large deformation): power iteration
+  /// on M^-1/2 K M^-1/2 with the matrix-free product tangent_times.
   void update_stable_dt();
+  /// K u at the current positions, K the exact tangent d^2U/dx^2 restricted to the free DOFs,
+  /// u and K u over the free DOFs in free_dof_map order (node-major, xyz), by central
+  /// differences of internal_forces along u (relative error ~1e-9; two force evaluations).
+  void tangent_times(const Eigen::VectorXd& u, Eigen::VectorXd& Ku) const;
   double omega_max_rad_s() { stable_dt_s(); return omega_max_; }
   /// Power iterations used by the last omega_max measurement (warm-started from the previous
   /// eigenvector after the first).
@@ -246,11 +251,23 @@ class Shell {
   std::vector<MaterialBatch> mat_b_;    // n_batches
   void set_batch_lane(int e);           // copy ref_/mat_ of element e into its lane(s)
   std::vector<double> mass_;            // per node (kg)
-  std::vector<int> inc_ptr_, inc_ref_;  // control point -> (element*12 + local) incidences
+  std::vector<double> inv_mass_;        // per node: 1 / mass, 0 at fixed nodes (explicit step)
+  std::vector<int> free_nodes_;         // nodes whose translations are free, ascending
   std::vector<int> node_elem_, node_corner_;  // an element having node k as corner 0, 1 or 2
+  // Element gather/scatter of internal_forces, set up once. gidx_[(b * kPatchSize + q) * kBatch
+  // + l]: control point of patch slot q of the element in lane l of batch b (padding lanes
+  // repeat the last element). The batched kernel writes its forces straight into fb_ (one
+  // ForceBatch per batch); each control point c then sums its incidences fb_off_[fb_ptr_[c] ..
+  // fb_ptr_[c + 1]) (offsets in doubles into fb_ of the x component; y and z follow at +kBatch
+  // and +2 kBatch), in ascending element order: the same sums in the same order as a scatter in
+  // element order, without the read-modify-write chains of one.
+  std::vector<int> gidx_, fb_ptr_, fb_off_;
+  struct alignas(64) ForceBatch { double f[kPatchSize][3][kBatch]; };
+  mutable std::vector<ForceBatch> fb_;
   // scratch (no per-step allocation)
-  mutable std::vector<double> xc_, yc_, zc_, fe_, ue_m_, ue_b_, fcx_, fcy_, fcz_;
+  mutable std::vector<double> xc_, yc_, zc_, fcx_, fcy_, fcz_;
   mutable std::vector<double> scratch_x_, scratch_y_, scratch_z_;
+  mutable std::vector<double> kv_scratch_;  // tangent_times: perturbed positions and forces
   std::vector<double> fx_int_, fy_int_, fz_int_, ax_, ay_, az_;
   std::vector<double> fx_prev_, fy_prev_, fz_prev_;
   std::vector<double> fxa_, fya_, fza_;   // external force included in ax_ (explicit scheme)
