@@ -3,6 +3,7 @@
 // (plus what "auto" picks). lib/shell/bench.cpp does the work; this file only formats.
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "commands.hpp"
 #include "shell/bench.hpp"
@@ -15,6 +16,7 @@ struct ShellBenchOptions {
   bool quick = false;
   int repeats = 3;
   double dt_outer_s = 1.86e-3;
+  std::string layout = "coons";
 };
 }  // namespace
 
@@ -28,12 +30,14 @@ void add_bench_shell(CLI::App& bench) {
       ->check(CLI::Range(1, 50))->capture_default_str();
   cmd->add_option("--dt", o->dt_outer_s, "outer (coupled) step in s; default: the draft standard case")
       ->check(CLI::Range(1e-6, 1e-1))->capture_default_str();
+  cmd->add_option("--layout", o->layout, "half-disk lattice: coons (library default, earlier tables) or hex (coupled default)")
+      ->check(CLI::IsMember({"coons", "hex"}))->capture_default_str();
   cmd->callback([o]() {
-    const auto rows = bd::shell::run_bench(o->quick, o->repeats, o->dt_outer_s);
+    const auto rows = bd::shell::run_bench(o->quick, o->repeats, o->dt_outer_s, o->layout);
     if (o->json) {
       std::printf("{\"case\": \"half_disk D = 8 m, h = 0.01 m, 0.2 kg/m^2, follower pressure ramp 0-2 kPa over 0.05 s, "
-                  "0.1 s\", \"precision\": \"double\", \"dt_outer_s\": %.6g, \"repeats\": %d, \"results\": [",
-                  o->dt_outer_s, o->repeats);
+                  "0.1 s\", \"layout\": \"%s\", \"precision\": \"double\", \"dt_outer_s\": %.6g, \"repeats\": %d, \"results\": [",
+                  o->layout.c_str(), o->dt_outer_s, o->repeats);
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const auto& r = rows[i];
         std::printf("%s\n  {\"integrator\": \"%s\", \"chosen\": \"%s\", \"E_Pa\": %.4g, \"spacing_m\": %.4g, \"nodes\": %d, "
@@ -50,9 +54,9 @@ void add_bench_shell(CLI::App& bench) {
       std::printf("\n]}\n");
       return;
     }
-    std::printf("barrier shell bench: half-disk D = 8 m, h = 0.01 m, 0.2 kg/m^2, follower pressure 0-2 kPa over 0.05 s,\n"
-                "outer step %.3g s, 1 thread, double precision, medians of %d repeats (shared machine: noisy)\n",
-                o->dt_outer_s, o->repeats);
+    std::printf("barrier shell bench: half-disk D = 8 m (%s lattice), h = 0.01 m, 0.2 kg/m^2, follower pressure 0-2 kPa\n"
+                "over 0.05 s, outer step %.3g s, 1 thread, double precision, medians of %d repeats (shared machine: noisy)\n",
+                o->layout.c_str(), o->dt_outer_s, o->repeats);
     // ns/el-sub: CPU time per element and per (sub-)step, the explicit kernel's cost measure.
     std::printf("%-18s %-18s %6s %7s %6s %6s %6s %6s %11s %10s %9s %7s %7s %10s %10s %10s %9s\n", "integrator", "chosen",
                 "E_GPa", "spacing", "nodes", "elems", "steps", "subst", "s/outer", "s/force", "ns/el-sub", "newton", "tang",

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <omp.h>
 
+#include "core/error.hpp"
 #include "core/log.hpp"
 #include "shell/shell.hpp"
 
@@ -28,7 +29,9 @@ void apply_load(Shell& sh) {
 }
 }  // namespace
 
-std::vector<BenchRow> run_bench(bool quick, int repeats, double dt_outer) {
+std::vector<BenchRow> run_bench(bool quick, int repeats, double dt_outer, const std::string& layout) {
+  if (layout != "coons" && layout != "hex")
+    throw InputError({{"", "bench shell --layout", layout, "must be coons or hex"}});
   const int max_threads = omp_get_max_threads();
   std::vector<BenchRow> rows;
   const std::vector<double> spacings = quick ? std::vector<double>{0.6} : std::vector<double>{0.6, 0.3, 0.15};
@@ -41,6 +44,7 @@ std::vector<BenchRow> run_bench(bool quick, int repeats, double dt_outer) {
         ShellConfig c;
         c.mesh.spacing_m = s;
         c.mesh.origin_m = Vec3(0, 0, 4);
+        c.mesh.half_disk_layout = layout;
         c.material.E_Pa = E;
         c.material.thickness_m = 0.01;
         c.material.density_kg_m3 = 20.0;  // paper net 0.2 kg/m^2

@@ -25,7 +25,10 @@ struct BenchRow {
 
 /// Run the benchmark matrix: spacings x {0.05, 50} GPa x {central_difference,
 /// generalized_alpha} at dt_outer_s (default: the coupled draft step 1.86 ms), one thread.
-/// `quick` shrinks it for tests. Timings are medians of `repeats` runs.
-std::vector<BenchRow> run_bench(bool quick, int repeats = 3, double dt_outer_s = 1.86e-3);
+/// `quick` shrinks it for tests. Timings are medians of `repeats` runs. `layout`: the half-disk
+/// lattice (MeshConfig::half_disk_layout: "coons", the library default and that of the earlier
+/// tables, or "hex", the coupled scenes' default); throws bd::InputError otherwise.
+std::vector<BenchRow> run_bench(bool quick, int repeats = 3, double dt_outer_s = 1.86e-3,
+                                const std::string& layout = "coons");
 
 }  // namespace bd::shell

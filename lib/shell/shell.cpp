@@ -100,8 +100,9 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
   }
   inv_mass_.assign(nn, 0.0);
   for (int i = 0; i < nn; ++i) inv_mass_[i] = mesh_.fixed[i] ? 0.0 : 1.0 / mass_[i];
+  free_w_.assign(nn, 0.0);
   for (int i = 0; i < nn; ++i)
-    if (!mesh_.fixed[i]) free_nodes_.push_back(i);
+    if (!mesh_.fixed[i]) { free_nodes_.push_back(i); free_w_[i] = 1.0; }
 
   node_elem_.assign(nn, -1);
   node_corner_.assign(nn, 0);
@@ -266,6 +267,8 @@ void Shell::internal_forces(const double* x, const double* y, const double* z, d
     }
   };
   // Sum of the element forces on control point c over its incidences (ascending element order).
+  // (Tried: groups of 4 points with equal incidence counts, for independent add chains and no
+  // mispredicted loop exits: no measurable gain; the sum is bound by its loads.)
   const double* F = &fb_[0].f[0][0][0];
   auto gather = [&](int c) {
     double sx = 0, sy = 0, sz = 0;
@@ -381,12 +384,13 @@ void Shell::step_with(const std::string& scheme, double dt) {
 }
 
 void Shell::step_explicit(double dt) {
-  // Per-node loops without branches or divisions: inv_mass_ is 0 at fixed nodes (so their
-  // accelerations stay 0), and the position/velocity updates run over the free nodes only, so
-  // fixed nodes never move whatever their velocity arrays hold.
-  const int nn = n_nodes(), nfree = int(free_nodes_.size());
+  // Per-node loops without branches or divisions, so that they vectorise: inv_mass_ is 0 at
+  // fixed nodes and the updates of fixed nodes are masked (free_w_ = 0 there), so fixed nodes
+  // never move and keep zero accelerations whatever their velocity arrays hold. The work sums
+  // are vector reductions (their round-off differs from a sequential sum; they are diagnostics).
+  const int nn = n_nodes();
   const double* im = inv_mass_.data();
-  const int* fr = free_nodes_.data();
+  const double* fw = free_w_.data();
   if (!forces_valid_) {
     internal_forces(x_m.data(), y_m.data(), z_m.data(), fx_int_.data(), fy_int_.data(), fz_int_.data(),
                     nullptr, nullptr, nullptr);
@@ -405,49 +409,78 @@ void Shell::step_explicit(double dt) {
     // lag that makes a stiff undamped spring (the grain-node trapping spring) unstable at any
     // step (|z| = sqrt(1 + (omega dt)^2) per step; docs/shell.md). (An unchanged force adds 0.)
     const double h0 = 0.5 * dt_last_explicit_;
-    for (int k = 0; k < nfree; ++k) {
-      const int i = fr[k];
+#pragma omp simd
+    for (int i = 0; i < nn; ++i) {
+      const bool f = fw[i] != 0.0;
       const double dx = im[i] * (fx_ext_N[i] - fxa_[i]), dy = im[i] * (fy_ext_N[i] - fya_[i]),
                    dz = im[i] * (fz_ext_N[i] - fza_[i]);
-      vx_m_s[i] += h0 * dx; vy_m_s[i] += h0 * dy; vz_m_s[i] += h0 * dz;
-      ax_[i] += dx; ay_[i] += dy; az_[i] += dz;
+      vx_m_s[i] = f ? vx_m_s[i] + h0 * dx : vx_m_s[i];
+      vy_m_s[i] = f ? vy_m_s[i] + h0 * dy : vy_m_s[i];
+      vz_m_s[i] = f ? vz_m_s[i] + h0 * dz : vz_m_s[i];
+      ax_[i] = f ? ax_[i] + dx : ax_[i];
+      ay_[i] = f ? ay_[i] + dy : ay_[i];
+      az_[i] = f ? az_[i] + dz : az_[i];
     }
   }
   // Velocity-Verlet form of the central difference scheme; external forces held over the step.
   std::copy(fx_ext_N.begin(), fx_ext_N.end(), fxa_.begin());
   std::copy(fy_ext_N.begin(), fy_ext_N.end(), fya_.begin());
   std::copy(fz_ext_N.begin(), fz_ext_N.end(), fza_.begin());
+  double* __restrict x = x_m.data();
+  double* __restrict y = y_m.data();
+  double* __restrict z = z_m.data();
+  double* __restrict vx = vx_m_s.data();
+  double* __restrict vy = vy_m_s.data();
+  double* __restrict vz = vz_m_s.data();
+  double* __restrict hx = vhx_m_s.data();
+  double* __restrict hy = vhy_m_s.data();
+  double* __restrict hz = vhz_m_s.data();
+  double* __restrict ax = ax_.data();
+  double* __restrict ay = ay_.data();
+  double* __restrict az = az_.data();
+  const double* __restrict ex = fx_ext_N.data();
+  const double* __restrict ey = fy_ext_N.data();
+  const double* __restrict ez = fz_ext_N.data();
   const double hdt = 0.5 * dt;
   double wext = 0;
-  for (int k = 0; k < nfree; ++k) {
-    const int i = fr[k];
-    vx_m_s[i] += hdt * ax_[i]; vy_m_s[i] += hdt * ay_[i]; vz_m_s[i] += hdt * az_[i];
-    vhx_m_s[i] = vx_m_s[i]; vhy_m_s[i] = vy_m_s[i]; vhz_m_s[i] = vz_m_s[i];
-    const double dx = dt * vx_m_s[i], dy = dt * vy_m_s[i], dz = dt * vz_m_s[i];
-    x_m[i] += dx; y_m[i] += dy; z_m[i] += dz;
-    wext += fx_ext_N[i] * dx + fy_ext_N[i] * dy + fz_ext_N[i] * dz;
+#pragma omp simd reduction(+ : wext)
+  for (int i = 0; i < nn; ++i) {
+    // ax = 0 at fixed nodes, so their velocities stay; the mask keeps them in place.
+    const double m = fw[i];
+    vx[i] += hdt * ax[i]; vy[i] += hdt * ay[i]; vz[i] += hdt * az[i];
+    hx[i] = m * vx[i] + (1 - m) * hx[i]; hy[i] = m * vy[i] + (1 - m) * hy[i]; hz[i] = m * vz[i] + (1 - m) * hz[i];
+    const double dx = m * (dt * vx[i]), dy = m * (dt * vy[i]), dz = m * (dt * vz[i]);
+    x[i] += dx; y[i] += dy; z[i] += dz;
+    wext += ex[i] * dx + ey[i] * dy + ez[i] * dz;
   }
   work_ext_ += wext;
   dt_last_explicit_ = dt;
   std::swap(fx_prev_, fx_int_); std::swap(fy_prev_, fy_int_); std::swap(fz_prev_, fz_int_);
   internal_forces(x_m.data(), y_m.data(), z_m.data(), fx_int_.data(), fy_int_.data(), fz_int_.data(),
                   nullptr, nullptr, nullptr);
-  const double bdt = beta_ / dt, h = 0.5 * dt, den = 1.0 / (1 + alpha_ * h);
+  const double* __restrict fix = fx_int_.data();
+  const double* __restrict fiy = fy_int_.data();
+  const double* __restrict fiz = fz_int_.data();
+  const double* __restrict fpx = fx_prev_.data();
+  const double* __restrict fpy = fy_prev_.data();
+  const double* __restrict fpz = fz_prev_.data();
+  const double* __restrict ms = mass_.data();
+  const double bdt = beta_ / dt, h = 0.5 * dt, den = 1.0 / (1 + alpha_ * h), al = alpha_;
   double wd = 0;
-  for (int k = 0; k < nfree; ++k) {
-    const int i = fr[k];
-    const double m = mass_[i], imi = im[i];
+#pragma omp simd reduction(+ : wd)
+  for (int i = 0; i < nn; ++i) {
+    // Fixed nodes: 1/m = 0 and the mask m = 0 keep v and a at their values (v = 0, a = 0).
+    const double m = fw[i], imi = im[i];
     // Stiffness-proportional damping beta K v ~ beta (f_int,n+1 - f_int,n)/dt.
-    const double bx = bdt * (fx_int_[i] - fx_prev_[i]), by = bdt * (fy_int_[i] - fy_prev_[i]),
-                 bz = bdt * (fz_int_[i] - fz_prev_[i]);
-    const double vhx = vx_m_s[i], vhy = vy_m_s[i], vhz = vz_m_s[i];
-    vx_m_s[i] = (vhx + h * imi * (fx_ext_N[i] - fx_int_[i] - bx)) * den;
-    vy_m_s[i] = (vhy + h * imi * (fy_ext_N[i] - fy_int_[i] - by)) * den;
-    vz_m_s[i] = (vhz + h * imi * (fz_ext_N[i] - fz_int_[i] - bz)) * den;
-    ax_[i] = imi * (fx_ext_N[i] - fx_int_[i] - bx) - alpha_ * vx_m_s[i];
-    ay_[i] = imi * (fy_ext_N[i] - fy_int_[i] - by) - alpha_ * vy_m_s[i];
-    az_[i] = imi * (fz_ext_N[i] - fz_int_[i] - bz) - alpha_ * vz_m_s[i];
-    wd += dt * (alpha_ * m * (vhx * vhx + vhy * vhy + vhz * vhz) + bx * vhx + by * vhy + bz * vhz);
+    const double bx = bdt * (fix[i] - fpx[i]), by = bdt * (fiy[i] - fpy[i]), bz = bdt * (fiz[i] - fpz[i]);
+    const double vhx = vx[i], vhy = vy[i], vhz = vz[i];
+    const double gx = imi * (ex[i] - fix[i] - bx), gy = imi * (ey[i] - fiy[i] - by), gz = imi * (ez[i] - fiz[i] - bz);
+    const double hm = h * imi;
+    const double nx = (vhx + hm * (ex[i] - fix[i] - bx)) * den, ny = (vhy + hm * (ey[i] - fiy[i] - by)) * den,
+                 nz = (vhz + hm * (ez[i] - fiz[i] - bz)) * den;
+    vx[i] = m * nx + (1 - m) * vhx; vy[i] = m * ny + (1 - m) * vhy; vz[i] = m * nz + (1 - m) * vhz;
+    ax[i] = m * (gx - al * nx); ay[i] = m * (gy - al * ny); az[i] = m * (gz - al * nz);
+    wd += m * (dt * (al * ms[i] * (vhx * vhx + vhy * vhy + vhz * vhz) + bx * vhx + by * vhy + bz * vhz));
   }
   work_damp_ += wd;
 }

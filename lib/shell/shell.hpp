@@ -253,6 +253,7 @@ class Shell {
   std::vector<double> mass_;            // per node (kg)
   std::vector<double> inv_mass_;        // per node: 1 / mass, 0 at fixed nodes (explicit step)
   std::vector<int> free_nodes_;         // nodes whose translations are free, ascending
+  std::vector<double> free_w_;          // per node: 1 free, 0 fixed (masks of the explicit step)
   std::vector<int> node_elem_, node_corner_;  // an element having node k as corner 0, 1 or 2
   // Element gather/scatter of internal_forces, set up once. gidx_[(b * kPatchSize + q) * kBatch
   // + l]: control point of patch slot q of the element in lane l of batch b (padding lanes
