@@ -25,6 +25,7 @@ struct CollisionParams {
   T tau_max = 1;     ///< cap / plug tau (Bingham)
   T magic = T(3) / T(16);
   T smag = 0;      ///< 36 C_s^2 of the Smagorinsky model (0 = off), see collide_row
+  T smag_iface = 0;  ///< the same for interface cells (free surface), see collide_row
 };
 
 /// Outputs of one cell collision (lattice units): density and velocity u = (j + F/2)/rho.
@@ -168,10 +169,12 @@ namespace bd::lbm {
 /// the error factor is 1 - weight (1 + m_fluid/m_body): 0 for a fixed body, inside (-1, 1) for
 /// weight 1 and any body denser than the fluid. F_t is added to the Guo force of the collision
 /// (docs/lbm.md "Velocity targets").
+/// smag: 36 C_s^2 per lane or nullptr (then every lane uses p.smag); the free-surface path passes
+/// p.smag_iface for its interface lanes.
 template <class T, int V>
 inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionParams<T>& p,
                         T* tau_state, const T* fe = nullptr, const T* tov = nullptr,
-                        const T* tg = nullptr, T* ft = nullptr) {
+                        const T* tg = nullptr, T* ft = nullptr, const T* smag = nullptr) {
   using namespace d3q19;
   T rho[V], ux[V], uy[V], uz[V], wp[V], wm[V], uF[V], uu[V], Fx[V], Fy[V], Fz[V];
   T neq[Q][V];
@@ -220,7 +223,7 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       neq[q][v] = f[q][v] - feq;
     }
   }
-  if (p.kind == RheoKind::newtonian && p.smag == T(0)) {
+  if (p.kind == RheoKind::newtonian && p.smag == T(0) && !smag) {
     for (int v = 0; v < V; ++v) wp[v] = p.omega_base;
   } else {
 #pragma omp simd
@@ -258,8 +261,8 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       }
       // Smagorinsky: tau = tau0 + 3 C_s^2 gamma_dot with gamma_dot = P / (rho c_s^2 tau) of the
       // total tau, i.e. tau^2 - tau0 tau - 9 C_s^2 P / rho = 0 (Hou et al. 1996, Eq. 15 form).
-      const T tau =
-          p.smag > T(0) ? T(0.5) * (tau0 + std::sqrt(tau0 * tau0 + p.smag * P / rho[v])) : tau0;
+      const T sm = smag ? smag[v] : p.smag;
+      const T tau = sm > T(0) ? T(0.5) * (tau0 + std::sqrt(tau0 * tau0 + sm * P / rho[v])) : tau0;
       if (p.kind == RheoKind::bingham_capped && tau_state) tau_state[v] = tau;
       wp[v] = T(1) / tau;
     }

@@ -51,10 +51,14 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   cp_.tau_max = T(0.5 + r.cap * (conv.tau() - 0.5));
   double cs = cfg.smagorinsky_cs;
   if (cs < 0) cs = free_surface_ && conv.tau() - 0.5 < 0.01 ? 0.1 : 0.0;
+  double cs_if = cfg.smagorinsky_cs_interface;
+  if (cs_if < 0) cs_if = 3.0 * cs;
+  if (!free_surface_) cs_if = cs;  // no interface cells
   cp_.smag = T(36.0 * cs * cs);
+  cp_.smag_iface = T(36.0 * cs_if * cs_if);
   u_abort_ = cfg.u_lattice_abort;
-  if (cs > 0)
-    log::info("lbm: Smagorinsky subgrid viscosity C_s = ", cs,
+  if (cs > 0 || cs_if > 0)
+    log::info("lbm: Smagorinsky subgrid viscosity C_s = ", cs, ", interface cells ", cs_if,
               cfg.smagorinsky_cs < 0 ? log::cat(" (auto: free surface, tau - 1/2 = ", conv.tau() - 0.5,
                                                 " < 0.01)")
                                      : std::string(" (given)"));

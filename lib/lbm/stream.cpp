@@ -103,7 +103,7 @@ double Lattice<T>::collide_brick_general(int b) {
   const bool has_f = !force_.empty(), has_t = !tau_ovr_.empty();
   const bool has_g = !brick_tgt_.empty() && brick_tgt_[b] > 0;
   T fr[Q][BX];
-  T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX];
+  T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX], sml[BX];
   double dmr[BX];
   T drop[BX];  // density of droplet lanes (0 = not a droplet)
   bool lane[BX];
@@ -267,9 +267,14 @@ double Lattice<T>::collide_brick_general(int b) {
           for (int a = 0; a < 4; ++a) tg[4 * v + a] = ok ? tgt_[4 * c + a] : T(0);
         }
       }
+      // Interface lanes take their own subgrid constant (docs/lbm.md "Surface subgrid viscosity").
+      const bool smag_lanes = fs && cp_.smag_iface != cp_.smag;
+      if (smag_lanes)
+        for (int v = 0; v < BX; ++v)
+          sml[v] = lane[v] && flags_[c0 + v] == kInterface ? cp_.smag_iface : cp_.smag;
       collide_row<T, BX>(fr, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
-                         has_f || any_drop ? fe : nullptr,
-                         has_t ? tov : nullptr, has_g ? tg : nullptr, has_g ? ftg : nullptr);
+                         has_f || any_drop ? fe : nullptr, has_t ? tov : nullptr,
+                         has_g ? tg : nullptr, has_g ? ftg : nullptr, smag_lanes ? sml : nullptr);
       if (has_g)
         for (int v = 0; v < nv; ++v)
           if (lane[v] && tg[4 * v + 3] > T(0))

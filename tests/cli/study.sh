@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # `study convergence` contract (issue 8) on a cheap scene: the fluid-only dam break (made viscous,
-# mu = 1 Pa s, so that the coarse lattices keep tau inside the TRT band) over a dx ladder of three
+# mu = 2 Pa s, so that every rung has tau - 1/2 >= 0.012: inside the TRT band and above the 0.01
+# below which the fluid switches its subgrid model on, so the ladder compares one model at three
+# lattices; with mu = 1 Pa s rungs 0-1 ran with it and rung 2 without) over a dx ladder of three
 # rungs, ratio sqrt(2), from dx = 0.035 m. Checks, with their tolerances:
 #  - rung k ran at dx = 0.035 / sqrt(2)^k (1e-8 relative: the CSV has 9 significant digits);
 #  - the recorded front position of each rung is its summary.json probe final (9 significant
@@ -16,7 +18,7 @@ B="$1"; SRC="$2"; fail=0
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 scene="$SRC/catalogs/examples/dam_break.toml"
 say() { echo "$@"; }
-common=(--set fluid.viscosity=1.0 --set numerics.dx=0.035 --threads 1 --end-time 0.25 --no-render)
+common=(--set fluid.viscosity=2.0 --set numerics.dx=0.035 --threads 1 --end-time 0.25 --no-render)
 
 "$B" study convergence "$scene" --ladder dem_dt --out "$tmp/bad" "${common[@]}" >/dev/null 2>"$tmp/err"
 rc=$?; [ $rc -eq 2 ] || { say "FAIL: dem_dt ladder on a scene without grains: exit $rc, expected 2"; fail=1; }

@@ -117,6 +117,35 @@ TEST(Kernel, TrtOmegaMinusMatchesMagic) {
   }
 }
 
+TEST(Kernel, PerLaneSubgridConstantMatchesTheScalarOne) {
+  // The free-surface path passes its interface lanes their own Smagorinsky constant
+  // (FluidConfig::smagorinsky_cs_interface). A row with per-lane constants {0, 36 C^2} must give,
+  // lane by lane, the tau and populations of a row run with that constant for every lane.
+  constexpr int V = 2;
+  double f0[19][V];
+  for (int q = 0; q < 19; ++q)
+    for (int v = 0; v < V; ++v) f0[q][v] = 0.02 * std::sin(1.0 + 3 * q);  // sheared state
+  CollisionParams<double> p;
+  p.kind = RheoKind::bingham_capped;
+  p.tau_pl = 0.505;
+  p.sigma_y = 0.0;
+  p.tau_max = 5.0;
+  const double lanes[V] = {0.0, 36.0 * 0.3 * 0.3};
+  double f[19][V], ts[V] = {0.505, 0.505};
+  std::copy(&f0[0][0], &f0[0][0] + 19 * V, &f[0][0]);
+  collide_row<double, V>(f, 0.0, 0.0, -1e-4, p, ts, nullptr, nullptr, nullptr, nullptr, lanes);
+  EXPECT_GT(ts[1], ts[0] + 1e-3);  // the subgrid term raised tau on lane 1 only
+  for (int v = 0; v < V; ++v) {
+    CollisionParams<double> pv = p;
+    pv.smag = lanes[v];
+    double g[19][V], tv[V] = {0.505, 0.505};
+    std::copy(&f0[0][0], &f0[0][0] + 19 * V, &g[0][0]);
+    collide_row<double, V>(g, 0.0, 0.0, -1e-4, pv, tv);
+    EXPECT_DOUBLE_EQ(ts[v], tv[v]) << "lane " << v;
+    for (int q = 0; q < 19; ++q) EXPECT_DOUBLE_EQ(f[q][v], g[q][v]) << "lane " << v << " q " << q;
+  }
+}
+
 FluidConfig channel_config() {
   FluidConfig c;
   c.dx_m = 0.25;
