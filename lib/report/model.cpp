@@ -68,6 +68,7 @@ const std::vector<Row>& result_rows() {
       {{"stationary_force_N"}, "stationary force", "F_S", "F_T", "F_S / F_T"},
       {{"peak_normal_force_N"}, "peak force normal to the barrier", "F_n,max", "F_T", "/ F_T"},
       {{"stationary_normal_force_N"}, "stationary force normal to the barrier", "F_n,S", "F_T", "/ F_T"},
+      {{"max_smoothed_force_N"}, "largest smoothed force (design load where above F_P)", "F_max", "F_T", "F_max / F_T"},
       {{"max_raw_force_N"}, "largest unsmoothed force", "F_raw,max", "F_T", "/ F_T"},
       {{"first_contact_s", "t_first_contact_s"}, "first grain contact", "t_0", "", ""},
       {{"t_S_s"}, "delay of the peak after first contact", "t_S", "", ""},
@@ -222,8 +223,11 @@ ReportModel build_model(const io::Result& r, const std::string& dir) {
                "and normal to the deformed surface."},
       {"F_P", "peak force: the first peak of the smoothing spline of F(t)."},
       {"t_S", "delay of the peak F_P after the first grain-barrier contact."},
-      {"F_S", "stationary force: mean of the smoothed F(t) over the settled tail of the run."},
-      {"t_H", "burst duration: width of the initial burst above F_S at half height, F_S + (F_P - F_S)/2."},
+      {"F_S", "stationary force: mean of F(t) over the settled tail of the run."},
+      {"t_H", "burst duration: width of the initial burst above F_S at half height, F_S + (F_P - F_S)/2; 0 when "
+              "F_P <= F_S (no burst)."},
+      {"F_max", "largest value of the smoothing spline of F(t). Where it exceeds F_P the force rose past its "
+                "first peak, and F_max, not F_P, is the load to design for."},
       {"F_T", "reference force m_T g sin(theta), m_T the total debris mass (paper Eq. 5.1)."},
       {"phi", "grain content V_g / (V_g + V_f) (paper Eq. 5.2)."},
       {"alpha_sim", "F_P / (rho v^2 h w), the dynamic coefficient the simulation implies."},

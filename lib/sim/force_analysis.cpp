@@ -75,6 +75,7 @@ ForceMetrics analyse_force(const std::vector<double>& t, const std::vector<doubl
     if (z[i] - low >= kProminence * z[i]) ip = i;
   }
   if (ip == n) ip = static_cast<size_t>(std::max_element(z.begin() + i0, z.end()) - z.begin());
+  m.max_smoothed_force_N = zmax;
   m.peak_force_N = z[ip];
   m.t_peak_s = t[ip];
   m.t_S_s = t[ip] - m.t_first_contact_s;

@@ -23,7 +23,9 @@ std::vector<double> smooth_uniform(const std::vector<double>& y, double h_s, dou
 ///    smoothed maximum — so early bumps from single grains do not count;
 ///  - t_S = t(F_P) - t_0;
 ///  - t_H: width of the burst around F_P above F_S + (F_P - F_S) / 2 (linear interpolation of
-///    the two crossings).
+///    the two crossings); 0 when F_P <= F_S (no burst: the force rises into its stationary level);
+///  - max_smoothed: the largest smoothed force after first contact. Where it exceeds F_P (the
+///    force rises past its first peak, or into a plateau above it) it is the load to design for.
 struct ForceMetrics {
   bool has_contact = false;
   double t_first_contact_s = 0;
@@ -33,6 +35,7 @@ struct ForceMetrics {
   double stationary_force_N = 0;  ///< F_S
   double t_H_s = 0;            ///< burst duration at half height above F_S
   double max_raw_force_N = 0;  ///< largest raw sample (for reference)
+  double max_smoothed_force_N = 0;  ///< largest smoothed value after first contact
   std::vector<double> smoothed_N;  ///< the smoothed series (same samples as the input)
 };
 

@@ -361,6 +361,8 @@ void Recorder::finish(double t_end, bool settled_early, double max_overlap_barri
     sum.set("stationary_force_over_FT", fm.stationary_force_N * inv, "1");
     sum.set("t_H_s", fm.t_H_s, "s", "burst width above F_S at half height");
     sum.set("max_raw_force_N", fm.max_raw_force_N, "N");
+    sum.set("max_smoothed_force_N", fm.max_smoothed_force_N, "N",
+            "largest smoothed axial force; the design load where it exceeds F_P");
     // Normal component of the force (paper Fig. 5 quantity).
     const ForceMetrics fn = analyse_force(S.t_s, S.force_normal_N, sc.output.force_smoothing_s, sc.numerics.settle_window_s);
     sum.set("peak_normal_force_N", fn.peak_force_N, "N");

@@ -106,6 +106,26 @@ TEST(ForceMetrics, ShoulderOnTheRiseIsNotThePeak) {
   EXPECT_NEAR(m.peak_force_N, 5.0e5, 0.02 * 5.0e5);
 }
 
+TEST(ForceMetrics, RiseIntoAHigherPlateauReportsTheLargerLoad) {
+  // A first peak of 400 kN that falls by 25 %, then a rise to a 600 kN plateau (the full draft
+  // check has this shape: F_P 352 kN below F_S 472 kN). F_P stays the first peak (SPEC Sec. 3),
+  // t_H is 0 (no burst above F_S) and max_smoothed_force_N is the plateau, the load to design for.
+  std::vector<double> t, F;
+  auto f = [](double x) {
+    if (x < 1.0) return 0.0;
+    if (x < 1.5) return 4.0e5 * (x - 1.0) / 0.5;
+    if (x < 2.0) return 4.0e5 - 1.0e5 * (x - 1.5) / 0.5;  // down to 300 kN
+    if (x < 4.0) return 3.0e5 + 3.0e5 * (x - 2.0) / 2.0;  // up to 600 kN
+    return 6.0e5;
+  };
+  for (double x = 0; x <= 10.0; x += 0.01) t.push_back(x), F.push_back(f(x));
+  const ForceMetrics m = analyse_force(t, F, 0.1, 2.0);
+  EXPECT_NEAR(m.peak_force_N, 4.0e5, 0.03 * 4.0e5);  // smoothing rounds the corner: 3 %
+  EXPECT_NEAR(m.stationary_force_N, 6.0e5, 1.0);
+  EXPECT_EQ(m.t_H_s, 0.0);
+  EXPECT_NEAR(m.max_smoothed_force_N, 6.0e5, 0.005 * 6.0e5);
+}
+
 TEST(ForceMetrics, NoContact) {
   const std::vector<double> t = {0, 1, 2, 3}, F = {0, 0, 0, 0};
   EXPECT_FALSE(analyse_force(t, F, 0.1, 1).has_contact);
