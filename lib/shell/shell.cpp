@@ -167,6 +167,9 @@ void Shell::tangent_times(const Eigen::VectorXd& u, Eigen::VectorXd& Ku) const {
   // (strain / 1e-5), and the rounding of x + d u (|x| ~ 30 m) ~1e-9 relative.
   constexpr double kTangentFdStep = 1e-5;
   const int nn = n_nodes(), nfn = int(free_nodes_.size());
+  if (u.size() != 3 * nfn)
+    throw InputError({{"", "shell.tangent_times u", std::to_string(u.size()) + " entries",
+                       "must have 3 x (free nodes) = " + std::to_string(3 * nfn) + " entries (free_dof_map order)"}});
   Ku.setZero(3 * nfn);
   const double umax = u.size() ? u.cwiseAbs().maxCoeff() : 0.0;
   if (!(umax > 0)) return;

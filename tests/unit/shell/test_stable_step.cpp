@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/error.hpp"
 #include "core/log.hpp"
 #include "shell/shell.hpp"
 
@@ -70,6 +71,14 @@ TEST(StableStep, MatrixFreeProductEqualsAssembledTangent) {
       const double err = (Ku - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
       std::printf("amplitude %.2g m, trial %d: max |K_fd u - K u| / max |K u| = %.2e (%d DOFs)\n", amp, trial, err, nf);
       EXPECT_LT(err, 1e-6);
+    }
+    Eigen::VectorXd bad(nf + 1), Ku;
+    bad.setOnes();
+    try {
+      s.tangent_times(bad, Ku);
+      ADD_FAILURE() << "a vector of the wrong size must be refused";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::to_string(nf)), std::string::npos) << e.what();
     }
   }
 }
