@@ -223,7 +223,9 @@ void define_scene_schema(Schema& S) {
       .doc("Target FEM node spacing; also the contact-point spacing, so grains smaller than it "
            "can pass (paper Sec. 3.2).").SET(barrier->node_spacing_m);
   key("barrier.release_distance", T::real, "m").def(10.0).gt(0).le(500)
-      .doc("Distance R along the axis from the debris centre of mass to the barrier (paper: 10-20).")
+      .doc("Distance R along the axis from the debris centre of mass to the barrier (paper: 10-20). "
+           "The released debris front must end two node spacings upstream of the barrier (about 5.8 m "
+           "in the standard case), else the run is refused.")
       .SET(barrier->release_distance_m);
   key("barrier.position_x", T::real, "m").ge(0).derived("debris centre of mass + release_distance")
       .doc("Absolute barrier position along the channel axis.").SET(barrier->position_x_m);

@@ -316,6 +316,26 @@ Model build_model(const scene::Scene& s, const scene::Catalog& catalog, int thre
   m.debris_com_x_m = mt > 0 ? mx / mt : 0.0;
   if (s.barrier) {
     m.barrier_x_m = s.barrier->position_x_m.value_or(m.debris_com_x_m + s.barrier->release_distance_m);
+    // The released debris must start clear of the net: its front (the block's downstream end, or
+    // the farthest grain surface) at least two node spacings upstream of the barrier. Closer, the
+    // net starts inside or against the debris and the impact is not the released-flow case the
+    // analysis assumes (measured: R = 5 m put the net 0.3 m from the front, t_S = 0).
+    double front = m.fluid ? m.block_length_m : 0.0;
+    if (m.grains) {
+      const auto& G = m.grains->grains();
+      for (size_t i = 0; i < G.size(); ++i) front = std::max(front, G.x[i].x() + G.r[i]);
+    }
+    const double clearance =
+        2.0 * (s.barrier->node_spacing_m ? *s.barrier->node_spacing_m : m.entry ? m.entry->spacing_m : 0.0);
+    if ((m.fluid || m.grains) && m.barrier_x_m < front + clearance) {
+      const bool given = s.barrier->position_x_m.has_value();
+      const double need = given ? front + clearance : front + clearance - m.debris_com_x_m;
+      throw InputError({InputIssue{
+          s.source, given ? "barrier.position_x" : "barrier.release_distance",
+          fmt("%g", given ? *s.barrier->position_x_m : s.barrier->release_distance_m),
+          fmt("at least %.2f m: the released debris reaches x = %.2f m and the barrier must stand two node "
+              "spacings (%.2f m) downstream of it", need, front, clearance)}});
+    }
     build_barrier(m, s);
     m.plan.push_back(fmt("barrier at x = %.3f m (debris centre of mass %.3f m + R = %.2f m); node spacing %.3f m",
                          m.barrier_x_m, m.debris_com_x_m, s.barrier->release_distance_m, m.node_spacing_m));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "dem/system.hpp"
 #include "lbm/solver.hpp"
 #include "scene/catalog.hpp"
@@ -75,4 +76,26 @@ TEST(StandardCase, ModelMatchesSpecification) {
   // One outer step is the fluid step and holds whole DEM sub-steps.
   EXPECT_NEAR(m.n_sub * m.dt_dem_s, m.dt_outer_s, 1e-12 * m.dt_outer_s);
   EXPECT_NEAR(m.dt_outer_s, m.fluid->dt_s(), 1e-15);
+}
+
+// A barrier inside or against the released debris is refused before anything runs: the debris
+// front (block end or farthest grain surface) must lie two node spacings upstream of the net.
+// At R = 5 m the net stood 0.3 m from the front (measured, fourth session); R = 10 m (the
+// standard case) is far from the limit.
+TEST(StandardCase, BarrierAgainstTheReleasedDebrisIsRefused) {
+  const std::string root = BD_SOURCE_DIR;
+  const auto cat = scene::Catalog::load(root + "/catalogs/barriers.toml");
+  const auto close = scene::load_scene(root + "/catalogs/cases/standard.toml",
+                                       {"numerics.quality=draft", "barrier.release_distance=5"}, &cat);
+  try {
+    (void)sim::build_model(close, cat, 1);
+    FAIL() << "R = 5 m was accepted";
+  } catch (const InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("barrier.release_distance"), std::string::npos) << w;
+    EXPECT_NE(w.find("at least"), std::string::npos) << w;
+  }
+  const auto ok = scene::load_scene(root + "/catalogs/cases/standard.toml",
+                                    {"numerics.quality=draft", "barrier.release_distance=7"}, &cat);
+  EXPECT_NO_THROW((void)sim::build_model(ok, cat, 1));
 }
