@@ -85,8 +85,8 @@ struct FluidConfig {
   double smagorinsky_cs = -1.0;
   /// C_s in interface cells (the one-cell surface layer, whose missing populations are rebuilt).
   /// < 0: auto, 3 x the bulk C_s (0.3 where the bulk auto rule gives 0.1): thin sheets of
-  /// low-fill interface cells past the barrier otherwise ran away (docs/lbm.md "Surface
-  /// subgrid viscosity"); >= 0: this C_s. Liquid cells keep smagorinsky_cs.
+  /// low-fill interface cells past the barrier otherwise ran away (docs/lbm.md "Thin
+  /// sheets past the barrier"); >= 0: this C_s. Liquid cells keep smagorinsky_cs.
   double smagorinsky_cs_interface = -1.0;
   /// |u| (lattice) above which the run stops with a NumericalError naming the cell (Mach watch,
   /// checked with the density every 64 steps). The equilibrium is wrong far above Ma ~ 0.3.

@@ -267,7 +267,8 @@ double Lattice<T>::collide_brick_general(int b) {
           for (int a = 0; a < 4; ++a) tg[4 * v + a] = ok ? tgt_[4 * c + a] : T(0);
         }
       }
-      // Interface lanes take their own subgrid constant (docs/lbm.md "Surface subgrid viscosity").
+      // Interface lanes take their own subgrid constant (docs/lbm.md, "Thin sheets past the
+      // barrier").
       const bool smag_lanes = fs && cp_.smag_iface != cp_.smag;
       if (smag_lanes)
         for (int v = 0; v < BX; ++v)
