@@ -1,6 +1,8 @@
-// Tangent stiffness, static Newton solver, natural frequency and the implicit Newmark step.
+// Tangent stiffness, its matrix-free product and the stable explicit step from it, static Newton
+// solver, natural frequency and the implicit Newmark step.
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <Eigen/SparseCholesky>
 
@@ -14,6 +16,90 @@ namespace {
 // Element Hessians (about 2 force evaluations of work each) go parallel above this size.
 constexpr int kParallelHessianElements = 10000;
 }  // namespace
+
+void Shell::tangent_times(const Eigen::VectorXd& u, Eigen::VectorXd& Ku) const {
+  // Central difference of the exact internal force along u: K u = (f(x + d u) - f(x - d u)) / 2d
+  // + O(d^2). d moves the node with the largest |u| by kTangentFdStep of the node spacing: the
+  // truncation error is ~(d / h_e)^2 ~ 1e-10 relative, the round-off of the forces ~1e-16 times
+  // (strain / 1e-5), and the rounding of x + d u (|x| ~ 30 m) ~1e-9 relative.
+  constexpr double kTangentFdStep = 1e-5;
+  const int nn = n_nodes(), nfn = int(free_nodes_.size());
+  if (u.size() != 3 * nfn)
+    throw InputError({{"", "shell.tangent_times u", std::to_string(u.size()) + " entries",
+                       "must have 3 x (free nodes) = " + std::to_string(3 * nfn) + " entries (free_dof_map order)"}});
+  Ku.setZero(3 * nfn);
+  const double umax = u.size() ? u.cwiseAbs().maxCoeff() : 0.0;
+  if (!(umax > 0)) return;
+  const double d = kTangentFdStep * (mesh_.spacing_m > 0 ? mesh_.spacing_m : 1.0) / umax;
+  kv_scratch_.resize(size_t(12) * nn);
+  double* p[6];
+  for (int k = 0; k < 6; ++k) p[k] = &kv_scratch_[size_t(k) * nn];
+  double* f[6];
+  for (int k = 0; k < 6; ++k) f[k] = &kv_scratch_[size_t(6 + k) * nn];
+  for (int s = 0; s < 2; ++s) {
+    const double sd = s == 0 ? d : -d;
+    double *px = p[3 * s], *py = p[3 * s + 1], *pz = p[3 * s + 2];
+    std::copy(x_m.begin(), x_m.end(), px);
+    std::copy(y_m.begin(), y_m.end(), py);
+    std::copy(z_m.begin(), z_m.end(), pz);
+    for (int k = 0; k < nfn; ++k) {
+      const int i = free_nodes_[k];
+      px[i] += sd * u[3 * k]; py[i] += sd * u[3 * k + 1]; pz[i] += sd * u[3 * k + 2];
+    }
+    internal_forces(px, py, pz, f[3 * s], f[3 * s + 1], f[3 * s + 2], nullptr, nullptr, nullptr);
+  }
+  const double inv = 0.5 / d;
+  for (int k = 0; k < nfn; ++k) {
+    const int i = free_nodes_[k];
+    for (int c = 0; c < 3; ++c) Ku[3 * k + c] = inv * (f[c][i] - f[3 + c][i]);
+  }
+}
+
+void Shell::update_stable_dt() {
+  // Largest eigenvalue of M^-1 K on the free DOFs: power iteration on M^-1/2 K M^-1/2, matrix
+  // free (K u by central differences of the internal force, tangent_times: two force
+  // evaluations per iteration instead of assembling the sparse tangent, which cost ~20 warm
+  // iterations' worth); the Rayleigh quotient approaches omega_max^2 from below, so a 5 % margin
+  // is added before the safety factor.
+  const int nfn = int(free_nodes_.size()), nf = 3 * nfn;
+  if (nf == 0) { dt_stable_s_ = 1e30; omega_max_ = 0; return; }
+  Eigen::VectorXd minv_sqrt(nf);
+  for (int k = 0; k < nfn; ++k) minv_sqrt.segment<3>(3 * k).setConstant(1.0 / std::sqrt(mass_[free_nodes_[k]]));
+  // Start from the previous eigenvector when there is one (the mode moves little between
+  // measurements), mixed with 1 % of a fixed random vector so that a new, orthogonal maximum is
+  // still found; a cold start needs 30-300 iterations, a warm one a few.
+  std::mt19937 gen(12345);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Eigen::VectorXd v(nf), u(nf), w(nf);
+  for (int i = 0; i < nf; ++i) v[i] = U(gen);
+  v.normalize();
+  const bool warm = omega_mode_.size() == nf;
+  if (warm) v = (omega_mode_ + 0.01 * v).normalized();
+  double lam = 0;
+  const int min_it = warm ? 3 : 30;
+  int it = 0;
+  for (; it < 300; ++it) {
+    u = minv_sqrt.cwiseProduct(v);
+    tangent_times(u, w);
+    w.array() *= minv_sqrt.array();
+    const double l = v.dot(w);
+    v = w.normalized();
+    if (it > min_it && std::abs(l - lam) < 1e-6 * std::abs(l)) { lam = l; break; }
+    lam = l;
+  }
+  omega_mode_ = v;
+  omega_iterations_ = it + 1;
+  t_dt_measured_s_ = time_s_;
+  omega_max_ = 1.05 * std::sqrt(std::max(lam, 0.0));
+  const double xi = 0.5 * beta_ * omega_max_, old = dt_stable_s_;
+  dt_stable_s_ = config_.integrator.safety * (2.0 / omega_max_) * (std::sqrt(1 + xi * xi) - xi);
+  const bool changed = old <= 0 || std::abs(dt_stable_s_ / old - 1) > 0.1;
+  const log::Level lv = changed ? log::Level::info : log::Level::debug;
+  if (log::level() <= lv)
+    log::write(lv, log::cat("shell: omega_max = ", omega_max_, " rad/s (", omega_iterations_,
+                      " power iterations, +5 % margin), explicit stable dt = ",
+                      dt_stable_s_, " s (safety ", config_.integrator.safety, ") at t = ", time_s_, " s"));
+}
 
 Eigen::SparseMatrix<double> Shell::tangent_stiffness(const double* x, const double* y, const double* z,
                                                      const std::vector<int>& map, int n_dof, bool tension_only) const {
