@@ -102,6 +102,7 @@ double Lattice<T>::collide_brick_general(int b) {
   const bool fs = free_surface_;
   const bool has_f = !force_.empty(), has_t = !tau_ovr_.empty();
   const bool has_g = !brick_tgt_.empty() && brick_tgt_[b] > 0;
+  const bool smag_lanes = fs && cp_.smag_iface != cp_.smag;  // interface lanes differ
   T fr[Q][BX];
   T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX], sml[BX];
   double dmr[BX];
@@ -269,7 +270,6 @@ double Lattice<T>::collide_brick_general(int b) {
       }
       // Interface lanes take their own subgrid constant (docs/lbm.md, "Thin sheets past the
       // barrier").
-      const bool smag_lanes = fs && cp_.smag_iface != cp_.smag;
       if (smag_lanes)
         for (int v = 0; v < BX; ++v)
           sml[v] = lane[v] && flags_[c0 + v] == kInterface ? cp_.smag_iface : cp_.smag;
