@@ -198,15 +198,12 @@ void Lattice<T>::free_surface_update() {
     const int b = active_[a];
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
     const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
-    bool any = false, all = true;
-    for (int k = k0 - 1; k <= k1; ++k)
-      for (int j = j0 - 1; j <= j1; ++j)
-        for (int i = i0 - 1; i <= i1; ++i) {
+    bool any = false;
+    for (int k = k0; k < k1; ++k)
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i) {
           const std::int64_t c = index(i, j, k);
           const std::uint8_t f = flags_[c];
-          const bool inner = i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
-          if (f != kLiquid) all = false;
-          if (!inner) continue;
           if (f == kLiquid) {
             any = true;
             phi_[c] = T(1);
@@ -218,8 +215,15 @@ void Lattice<T>::free_surface_update() {
             phi_[c] = T(0);
           }
         }
+    // Every row interior <=> the brick and its halo are all liquid (the rows' stencils cover
+    // the halo), which is the fast-path condition.
+    const std::uint16_t rows = any ? interior_rows(b) : std::uint16_t(0);
+    std::uint16_t full = 0;
+    for (int k = k0; k < k1; ++k)
+      for (int j = j0; j < j1; ++j) full |= std::uint16_t(1u << ((j - j0) + BY * (k - k0)));
+    brick_rows_[b] = rows;
     brick_active_[b] = any;
-    brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
+    brick_fast_[b] = any && rows == full && !(outlet_xmax_ && i1 == nx_);
   }
   active_.clear();
   for (int b = 0; b < nb; ++b)

@@ -327,6 +327,40 @@ void Lattice<T>::refresh_bricks() {
   active_.clear();
   for (int b = 0; b < nb; ++b)
     if (brick_active_[b]) active_.push_back(b);
+  refresh_interior_rows();
+}
+
+template <class T>
+std::uint16_t Lattice<T>::interior_rows(int b) const {
+  static_assert(BY * BZ <= 16, "row mask is 16 bits");
+  const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
+  const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
+  // all_liquid[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid throughout.
+  bool all_liquid[BZ + 2][BY + 2];
+  for (int k = k0 - 1; k <= k1; ++k)
+    for (int j = j0 - 1; j <= j1; ++j) {
+      const std::uint8_t* f = flags_.data() + index(i0 - 1, j, k);
+      bool all = true;
+      for (int i = 0; i <= i1 - i0 + 1; ++i) all &= f[i] == kLiquid;
+      all_liquid[k - k0 + 1][j - j0 + 1] = all;
+    }
+  std::uint16_t m = 0;
+  for (int k = k0; k < k1; ++k)
+    for (int j = j0; j < j1; ++j) {
+      bool ok = true;
+      for (int dk = 0; dk < 3; ++dk)
+        for (int dj = 0; dj < 3; ++dj) ok &= all_liquid[k - k0 + dk][j - j0 + dj];
+      if (ok) m |= std::uint16_t(1u << ((j - j0) + BY * (k - k0)));
+    }
+  return m;
+}
+
+template <class T>
+void Lattice<T>::refresh_interior_rows() {
+  brick_rows_.resize(std::size_t(nbx_) * nby_ * nbz_);
+  const int na = int(active_.size());
+#pragma omp parallel for schedule(dynamic, 8) if (na >= 64)
+  for (int a = 0; a < na; ++a) brick_rows_[active_[a]] = interior_rows(active_[a]);
 }
 
 template <class T>

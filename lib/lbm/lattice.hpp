@@ -121,6 +121,9 @@ class Lattice final : public LatticeBase {
   void stream_collide();                      // stream.cpp
   void collide_brick_fast(int b);             // stream.cpp
   double collide_brick_general(int b);        // stream.cpp; returns the mass it let out
+  void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
+  std::uint16_t interior_rows(int b) const;   // lattice.cpp: rows of b whose stencil is liquid
+  void refresh_interior_rows();               // lattice.cpp: brick_rows_ of the active bricks
   void free_surface_update();                 // free_surface.cpp
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
   void coords(std::int64_t c, int& i, int& j, int& k) const;
@@ -158,6 +161,9 @@ class Lattice final : public LatticeBase {
   int brick_of(std::int64_t c) const;
   std::vector<std::int64_t> ghost_dst_, ghost_src_;
   std::vector<std::uint8_t> brick_active_, brick_fast_;
+  // Per brick, bit (j - j0) + BY (k - k0) set when that x-row and every cell its D3Q19 stencil
+  // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).
+  std::vector<std::uint16_t> brick_rows_;
   std::vector<int> active_;
   CollisionParams<T> cp_;
   T gx_, gy_, gz_;

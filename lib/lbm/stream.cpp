@@ -10,8 +10,10 @@
 // dm = sum_i w_x,nb (f_i,in - f*_ibar,out) with w = 1 for liquid and (phi_x + phi_nb)/2 for
 // interface neighbours; the exchange is antisymmetric, so total mass is conserved exactly.
 #include <algorithm>
+#include <cstring>
 
 #include "lbm/lattice.hpp"
+#include "lbm/row_kernel.hpp"
 
 namespace bd::lbm {
 
@@ -35,59 +37,26 @@ template <class T>
 void Lattice<T>::collide_brick_fast(int b) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
-  const T* __restrict s = src_;
-  T* __restrict d = dst_;
-  const std::int64_t n = n_;
-  T* ts = tau_state_.empty() ? nullptr : tau_state_.data();
-  // Coupling fields (force 3 per cell, tau override 1 per cell) are stored in the lane layout
-  // collide_row reads, so a row passes pointers into them and keeps this path.
-  const T* fo = force_.empty() ? nullptr : force_.data();
-  const T* to = tau_ovr_.empty() ? nullptr : tau_ovr_.data();
-  const int nv = i1 - i0;
   for (int k = k0; k < k1; ++k)
-    for (int j = j0; j < j1; ++j) {
-      const std::int64_t c0 = index(i0, j, k);
-      if (nv == BX) {
-        // Full row of BX cells: contiguous loads per direction, lanes vectorised.
-        T f[Q][BX];
-        for (int q = 0; q < Q; ++q) {
-          const T* __restrict p = s + q * n + c0 - off_[q];
-#pragma omp simd
-          for (int v = 0; v < BX; ++v) f[q][v] = p[v];
-        }
-        // Without coupling fields the call passes literal nulls, so the compiler drops those
-        // branches from the vectorised loops (with runtime pointers the instruction count of
-        // the periodic box doubled, callgrind).
-        if (fo || to)
-          collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr,
-                             fo ? fo + 3 * c0 : nullptr, to ? to + c0 : nullptr);
-        else
-          collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? ts + c0 : nullptr);
-        for (int q = 0; q < Q; ++q) {
-          T* __restrict p = d + q * n + c0;
-#pragma omp simd
-          for (int v = 0; v < BX; ++v) p[v] = f[q][v];
-        }
-        continue;
-      }
-      // Partial row at the x end of the lattice: the same row kernel, padded with rest lanes.
-      T f[Q][BX], tsr[BX], fer[3 * BX], tor[BX];
-      for (int q = 0; q < Q; ++q) {
-        const T* __restrict p = s + q * n + c0 - off_[q];
-        for (int v = 0; v < BX; ++v) f[q][v] = v < nv ? p[v] : T(0);
-      }
-      for (int v = 0; v < BX; ++v) {
-        tsr[v] = ts && v < nv ? ts[c0 + v] : cp_.tau_max;
-        tor[v] = to && v < nv ? to[c0 + v] : T(0);
-        for (int a = 0; a < 3; ++a) fer[3 * v + a] = fo && v < nv ? fo[3 * (c0 + v) + a] : T(0);
-      }
-      collide_row<T, BX>(f, gx_, gy_, gz_, cp_, ts ? tsr : nullptr, fo ? fer : nullptr,
-                         to ? tor : nullptr);
-      for (int q = 0; q < Q; ++q)
-        for (int v = 0; v < nv; ++v) d[q * n + c0 + v] = f[q][v];
-      if (ts)
-        for (int v = 0; v < nv; ++v) ts[c0 + v] = tsr[v];
-    }
+    for (int j = j0; j < j1; ++j) collide_row_pull(index(i0, j, k), i1 - i0);
+}
+
+template <class T>
+void Lattice<T>::collide_row_pull(std::int64_t c0, int nv) {
+  T* ts = tau_state_.empty() ? nullptr : tau_state_.data() + c0;
+  std::int64_t so[Q], dq[Q];
+  for (int q = 0; q < Q; ++q) {
+    so[q] = q * n_ + c0 - off_[q];  // pull: f_q(x) = f*_q(x - e_q)
+    dq[q] = q * n_ + c0;
+  }
+  // Coupling fields (force 3 per cell, tau override 1 per cell, lane layout) are passed only
+  // where this row holds a non-zero entry, so rows away from grains keep the kernel without
+  // them.
+  const T* fr = force_.empty() ? nullptr : force_.data() + 3 * c0;
+  const T* tr = tau_ovr_.empty() ? nullptr : tau_ovr_.data() + c0;
+  if (fr && std::all_of(fr, fr + 3 * nv, [](T x) { return x == T(0); })) fr = nullptr;
+  if (tr && std::all_of(tr, tr + nv, [](T x) { return x == T(0); })) tr = nullptr;
+  collide_span_any<T>(src_, so, dst_, dq, nv, gx_, gy_, gz_, cp_, ts, fr, tr);
 }
 
 template <class T>
@@ -109,9 +78,14 @@ double Lattice<T>::collide_brick_general(int b) {
   T drop[BX];  // density of droplet lanes (0 = not a droplet)
   bool lane[BX];
   double out_total = 0.0;  // mass that left through open faces
+  const std::uint16_t rows = has_g ? 0 : brick_rows_[b];
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) {
       const std::int64_t c0 = index(i0, j, k);
+      if (rows & (1u << ((j - j0) + BY * (k - k0)))) {
+        collide_row_pull(c0, nv);  // interior row: no lane needs a boundary rule
+        continue;
+      }
       bool any = false;
       for (int v = 0; v < BX; ++v) {
         const std::uint8_t fl = v < nv ? flags_[c0 + v] : std::uint8_t(kGas);
@@ -131,6 +105,27 @@ double Lattice<T>::collide_brick_general(int b) {
           for (int v = nv; v < BX; ++v) fr[q][v] = T(0);
         }
       }
+      // Lanes whose every upstream neighbour is fluid (interface or liquid: flag - 1 <= 1) keep
+      // the plain pull; checked for the whole row at once (byte compares that vectorise).
+      std::uint8_t plain[BX];
+      if (nv == BX) {
+        // GCC/Clang vector extension: 16 flag bytes per compare (SSE2 on any x86-64).
+        using Bytes = std::uint8_t __attribute__((vector_size(BX)));
+        Bytes acc = Bytes{} == Bytes{};  // all lanes true (0xff)
+        for (int q = 1; q < Q; ++q) {
+          Bytes x;
+          std::memcpy(&x, flags_.data() + c0 - off_[q], BX);
+          acc &= (Bytes)(x - 1 <= 1);
+        }
+        std::memcpy(plain, &acc, BX);
+      } else {
+        for (int v = 0; v < BX; ++v) {
+          unsigned all = v < nv;
+          for (int q = 1; q < Q && all; ++q)
+            all &= unsigned(std::uint8_t(flags_[c0 + v - off_[q]] - 1) <= 1);
+          plain[v] = std::uint8_t(all);
+        }
+      }
       bool any_drop = false;
       for (int v = 0; v < BX; ++v) {
         drop[v] = 0;
@@ -141,11 +136,7 @@ double Lattice<T>::collide_brick_general(int b) {
         }
         const std::int64_t c = c0 + v;
         const bool iface = flags_[c] == kInterface;
-        if (!iface) {
-          unsigned all = 1;
-          for (int q = 1; q < Q; ++q) all &= unsigned(std::uint8_t(flags_[c - off_[q]] - 1) <= 1);
-          if (all) continue;  // every neighbour fluid: the plain pull is right
-        }
+        if (!iface && plain[v]) continue;  // every neighbour fluid: the plain pull is right
         const T phic = fs ? phi_[c] : T(1);
         const int cls_c = iface ? nbcls_[c] : 0;
         bool attached = false;  // an interface neighbour touches liquid
@@ -273,14 +264,26 @@ double Lattice<T>::collide_brick_general(int b) {
       if (smag_lanes)
         for (int v = 0; v < BX; ++v)
           sml[v] = lane[v] && flags_[c0 + v] == kInterface ? cp_.smag_iface : cp_.smag;
-      collide_row<T, BX>(fr, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
-                         has_f || any_drop ? fe : nullptr, has_t ? tov : nullptr,
-                         has_g ? tg : nullptr, has_g ? ftg : nullptr, smag_lanes ? sml : nullptr);
-      if (has_g)
+      if (!has_g) {
+        // Patched row straight into the other array (non-fluid lanes hold the rest state;
+        // writing them is harmless: gas and solid populations are never read).
+        std::int64_t so[Q], dq[Q];
+        for (int q = 0; q < Q; ++q) {
+          so[q] = q * BX;
+          dq[q] = q * n + c0;
+        }
+        collide_span_any<T>(&fr[0][0], so, d, dq, nv, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
+                            has_f || any_drop ? fe : nullptr, has_t ? tov : nullptr,
+                            smag_lanes ? sml : nullptr);
+      } else {
+        collide_row<T, BX>(fr, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
+                           has_f || any_drop ? fe : nullptr, has_t ? tov : nullptr, tg, ftg,
+                           smag_lanes ? sml : nullptr);
         for (int v = 0; v < nv; ++v)
           if (lane[v] && tg[4 * v + 3] > T(0))
             for (int a = 0; a < 3; ++a) tgt_force_[3 * (c0 + v) + a] = ftg[3 * v + a];
-      for (int q = 0; q < Q; ++q) {
+      }
+      for (int q = 0; q < Q && has_g; ++q) {
         T* __restrict p = d + q * n + c0;
         // Non-fluid lanes hold the rest state; writing them is harmless (gas and solid
         // populations are never read) and keeps the store unmasked.
