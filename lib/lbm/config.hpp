@@ -91,6 +91,12 @@ struct FluidConfig {
   /// |u| (lattice) above which the run stops with a NumericalError naming the cell (Mach watch,
   /// checked with the density every 64 steps). The equilibrium is wrong far above Ma ~ 0.3.
   double u_lattice_abort = 0.4;
+  /// Lattice speed above which an interface cell without a liquid neighbour (a film or sheet
+  /// thinner than one cell) is limited: its incoming populations are replaced by the
+  /// equilibrium of its density at this speed along its own direction before it collides
+  /// (docs/lbm.md "Film speed limit"). < 0: auto, 2 x u_lattice_max for free-surface runs;
+  /// 0: off. Every cell-step it acts on is counted (Solver::film_limited_cell_steps).
+  double film_u_lattice_limit = -1.0;
   std::string precision = "float";  ///< "float" (shifted by rest weights) or "double"
   bool free_surface = false;        ///< mass-tracking free surface (Koerner et al. 2005)
   /// Fill-level band for cell conversion: filled at m > (1+k) rho, emptied at m < -k rho.

@@ -57,6 +57,15 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   cp_.smag = T(36.0 * cs * cs);
   cp_.smag_iface = T(36.0 * cs_if * cs_if);
   u_abort_ = cfg.u_lattice_abort;
+  {
+    double ul = cfg.film_u_lattice_limit;
+    if (ul < 0) ul = free_surface_ ? 2.0 * cfg.u_lattice_max : 0.0;
+    film_u2_ = ul * ul;
+    if (ul > 0)
+      log::info("lbm: film speed limit ", ul, " lattice (", conv.velocity_to_si(ul),
+                " m/s) for interface cells without a liquid neighbour",
+                cfg.film_u_lattice_limit < 0 ? " (auto: 2 x u_lattice_max)" : " (given)");
+  }
   if (cs > 0 || cs_if > 0)
     log::info("lbm: Smagorinsky subgrid viscosity C_s = ", cs, ", interface cells ", cs_if,
               cfg.smagorinsky_cs < 0 ? log::cat(" (auto: free surface, tau - 1/2 = ", conv.tau() - 0.5,
@@ -261,12 +270,14 @@ void Lattice<T>::init_fluid(const FluidConfig& cfg, const Converter& conv) {
             break;
           }
       }
+  fill_ghost_state();  // periodic ghosts take the new interface flags before the classes
   for (int k = 0; k < nz_; ++k)
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
         const std::int64_t c = index(i, j, k);
         if (flags_[c] == kInterface) nbcls_[c] = classify(c);
       }
+  fill_ghost_state();  // and the classes
 }
 
 template <class T>
@@ -585,14 +596,23 @@ void Lattice<T>::check_finite(double t_s) const {
             throw NumericalError("lbm", log::cat("density ", r, " at ", kind, " cell (", i, ", ",
                                                  j, ", ", k, ") at t = ", t_s, " s"));
           const double u = u_lu(c).norm();
-          if (!(u <= u_abort_))
+          if (!(u <= u_abort_)) {
+            int n_gas = 0, n_liq = 0, n_if = 0;
+            for (int q = 1; q < Q; ++q) {
+              const int t = flags_[c + off_[q]] & kTypeMask;
+              n_gas += t == kGas;
+              n_liq += t == kLiquid;
+              n_if += t == kInterface;
+            }
             throw NumericalError(
                 "lbm", log::cat("lattice speed |u| = ", u, " above the limit ", u_abort_,
                                 " (Mach ", u / std::sqrt(cs2), ") at ", kind, " cell (", i, ", ", j,
-                                ", ", k, "), density ", r, ", fill ", fill(c),
+                                ", ", k, "), density ", r, ", fill ", fill(c), ", neighbours ",
+                                n_liq, " liquid / ", n_if, " interface / ", n_gas, " gas",
                                 tau_state_.empty() ? std::string()
                                                    : log::cat(", tau ", double(tau_state_[c])),
                                 " at t = ", t_s, " s; lower dt (larger u_max_expected) or refine"));
+          }
         }
   }
 }

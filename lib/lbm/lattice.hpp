@@ -49,6 +49,8 @@ class LatticeBase {
   virtual void sample_lu(std::int64_t c, double& rho, Vec3& u, double& fill) const = 0;
   virtual double mass_lu() const = 0;           ///< liquid + interface + pending excess
   virtual double outflow_mass_lu() const = 0;
+  virtual std::int64_t film_limited_cell_steps() const = 0;  ///< see FluidConfig::film_u_lattice_limit
+  virtual double film_limited_energy_lu() const = 0;          ///< kinetic energy it removed
   virtual std::int64_t n_fluid_cells() const = 0;  ///< liquid + interface
   virtual std::int64_t n_interface_cells() const = 0;
   virtual std::int64_t n_active_bricks() const = 0;
@@ -91,6 +93,8 @@ class Lattice final : public LatticeBase {
   void sample_lu(std::int64_t c, double& rho, Vec3& u, double& fill) const override;
   double mass_lu() const override;
   double outflow_mass_lu() const override { return mass_out_; }
+  std::int64_t film_limited_cell_steps() const override { return film_limited_; }
+  double film_limited_energy_lu() const override { return film_energy_lu_; }
   std::int64_t n_fluid_cells() const override;
   std::int64_t n_interface_cells() const override;
   std::int64_t n_active_bricks() const override { return std::int64_t(active_.size()); }
@@ -120,7 +124,8 @@ class Lattice final : public LatticeBase {
   void fill_ghost_state();                    // lattice.cpp
   void stream_collide();                      // stream.cpp
   void collide_brick_fast(int b);             // stream.cpp
-  double collide_brick_general(int b);        // stream.cpp; returns the mass it let out
+  // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
+  double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
   std::uint16_t interior_rows(int b) const;   // lattice.cpp: rows of b whose stencil is liquid
   void refresh_interior_rows();               // lattice.cpp: brick_rows_ of the active bricks
@@ -174,6 +179,9 @@ class Lattice final : public LatticeBase {
   bool normal_rec_ = false;  // FluidConfig::surface_reconstruction == "normal"
   double kappa_;
   double u_abort_ = 0.4;  // Mach watch (check_finite)
+  double film_u2_ = 0.0;  // squared film speed limit (lattice); 0: off
+  std::int64_t film_limited_ = 0;  // cell-steps the film limit acted on
+  double film_energy_lu_ = 0.0;    // kinetic energy it removed (lattice units)
   double mass_out_ = 0.0;
   double pool_ = 0.0;
   // conversion scratch (reserved once; cleared each step, no per-step allocation after warm-up)

@@ -99,6 +99,11 @@ Vec3 Solver::momentum_kg_m_s() const {
 double Solver::fluid_mass_lu() const { return lat_->mass_lu(); }
 double Solver::fluid_mass_kg() const { return conv_.mass_to_si(lat_->mass_lu()); }
 double Solver::outflow_mass_kg() const { return conv_.mass_to_si(lat_->outflow_mass_lu()); }
+std::int64_t Solver::film_limited_cell_steps() const { return lat_->film_limited_cell_steps(); }
+double Solver::film_limited_energy_J() const {
+  const double v = conv_.velocity_to_si(1.0);
+  return conv_.mass_to_si(lat_->film_limited_energy_lu()) * v * v;
+}
 std::int64_t Solver::n_fluid_cells() const { return lat_->n_fluid_cells(); }
 std::int64_t Solver::n_interface_cells() const { return lat_->n_interface_cells(); }
 std::int64_t Solver::n_active_bricks() const { return lat_->n_active_bricks(); }

@@ -104,6 +104,10 @@ class Solver {
   double fluid_mass_kg() const;
   /// Mass that left through the open x+ end (kg).
   double outflow_mass_kg() const;
+  /// Cell-steps on which the film speed limit acted (FluidConfig::film_u_lattice_limit) and
+  /// the kinetic energy it removed (J); both 0 where it never acted.
+  std::int64_t film_limited_cell_steps() const;
+  double film_limited_energy_J() const;
   /// Same in lattice units (cells of density 1).
   double fluid_mass_lu() const;
   std::int64_t n_fluid_cells() const;

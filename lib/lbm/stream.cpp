@@ -22,15 +22,17 @@ using namespace d3q19;
 template <class T>
 void Lattice<T>::stream_collide() {
   const int na = int(active_.size());
-  double out = 0.0;
-#pragma omp parallel for schedule(dynamic, 2) reduction(+ : out) if (na >= 64)
+  double out = 0.0, lim_n = 0.0, lim_e = 0.0;
+#pragma omp parallel for schedule(dynamic, 2) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int a = 0; a < na; ++a) {
     const int b = active_[a];
     // Bricks holding velocity targets take the general path; all others keep theirs.
     if (brick_fast_[b] && (brick_tgt_.empty() || brick_tgt_[b] == 0)) collide_brick_fast(b);
-    else out += collide_brick_general(b);
+    else out += collide_brick_general(b, lim_n, lim_e);
   }
   mass_out_ += out;
+  film_limited_ += std::int64_t(lim_n);
+  film_energy_lu_ += lim_e;
 }
 
 template <class T>
@@ -60,7 +62,7 @@ void Lattice<T>::collide_row_pull(std::int64_t c0, int nv) {
 }
 
 template <class T>
-double Lattice<T>::collide_brick_general(int b) {
+double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
   const int nv = i1 - i0;
@@ -245,6 +247,26 @@ double Lattice<T>::collide_brick_general(int b) {
           for (int q = 0; q < Q; ++q) r += fr[q][v];
           drop[v] = r;
           any_drop = true;
+        }
+        // Film speed limit (docs/lbm.md "Film speed limit"): an interface cell without a liquid
+        // neighbour faster than film_u2_ (squared lattice speed) collides from the equilibrium
+        // of its own density at the limit speed along its own direction.
+        if (iface && cls_c == 1 && film_u2_ > 0) {
+          T r = 1, jx = 0, jy = 0, jz = 0;
+          for (int q = 0; q < Q; ++q) {
+            const T f = fr[q][v];
+            r += f;
+            jx += T(ex[q]) * f;
+            jy += T(ey[q]) * f;
+            jz += T(ez[q]) * f;
+          }
+          const double u2 = double(jx * jx + jy * jy + jz * jz) / double(r * r);
+          if (u2 > film_u2_) {
+            const T sc = T(std::sqrt(film_u2_ / u2)) / r;
+            for (int q = 0; q < Q; ++q) fr[q][v] = feq_shifted<T>(q, r, jx * sc, jy * sc, jz * sc);
+            lim_n += 1.0;
+            lim_e += 0.5 * double(mass_[c]) * (u2 - film_u2_);  // the cell's mass, not its density
+          }
         }
       }
       for (int v = 0; v < BX; ++v) {

@@ -80,7 +80,8 @@ Converter::Converter(const FluidConfig& cfg) {
     throw InputError({{"", "fluid.dx_m", log::cat(dx_m_, " m"),
                        log::cat("gives tau = ", tau_, " below the stable band [", tmin,
                                 ", ...) of ", cfg.collision.name,
-                                "; use a finer dx, a larger viscosity or trt")}});
+                                cfg.collision.name == "trt" ? "; use a finer dx or a larger viscosity"
+                                                            : "; use a finer dx, a larger viscosity or trt")}});
   if (u_lu > 0.3)
     throw InputError({{"", "fluid.dt_s", log::cat(dt_s_, " s"),
                        log::cat("gives lattice speed ", u_lu, " > 0.3 (Mach limit)")}});

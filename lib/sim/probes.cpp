@@ -408,6 +408,13 @@ void Recorder::finish(double t_end, bool settled_early, double max_overlap_barri
     const double now = m_.fluid->fluid_mass_kg() + m_.fluid->outflow_mass_kg();
     r_.meta.conservation.set("fluid_mass_error_rel", fluid_mass0_ > 0 ? (now - fluid_mass0_) / fluid_mass0_ : 0.0, "1");
     r_.meta.conservation.set("fluid_outflow_kg", m_.fluid->outflow_mass_kg(), "kg");
+    // Sub-cell films held at the film speed limit (docs/lbm.md "Film speed limit"): how often,
+    // and the kinetic energy taken out, to set against the flow's.
+    r_.meta.conservation.set("fluid_film_limited_cell_steps",
+                             static_cast<double>(m_.fluid->film_limited_cell_steps()), "1",
+                             "cell-steps of sub-cell films held at the film speed limit");
+    r_.meta.conservation.set("fluid_film_limited_energy_J", m_.fluid->film_limited_energy_J(), "J",
+                             "kinetic energy the film speed limit removed");
     // Hydrostatic estimate of the deposit: depth just upstream of the barrier.
     if (sc.barrier && m_.channel_radius_m > 0) {
       const auto d = m_.fluid->dims();

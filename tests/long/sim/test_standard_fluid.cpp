@@ -60,9 +60,10 @@ void run_standard(const std::string& quality) {
   const double v_front = (x_b - x_a) / (t_b - t_a);
   std::printf("standard fluid (%s): dx %.4f m, dt %.4g s, tau_pl %.5f, %lld steps; mass %.1f kg "
               "(%.2f m^3), balance error %.2e; outflow %.3f of the mass; front at the barrier "
-              "(x = %.2f m) %.2f m/s\n",
+              "(x = %.2f m) %.2f m/s; film speed limit %lld cell-steps, %.3g J\n",
               quality.c_str(), s.units().dx_m(), s.dt_s(), s.units().tau(), (long long)s.n_steps(), m0,
-              m0 / 1500.0, worst_balance, s.outflow_mass_kg() / m0, x_barrier, v_front);
+              m0 / 1500.0, worst_balance, s.outflow_mass_kg() / m0, x_barrier, v_front,
+              (long long)s.film_limited_cell_steps(), s.film_limited_energy_J());
   // Issue 4: mass conserved to < 1 % over 20 s (liquid + interface + excess + outflow). The
   // float scheme itself keeps it near 1e-8 (docs/lbm.md).
   EXPECT_LT(worst_balance, 1e-2);

@@ -174,6 +174,9 @@ TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
   // VERIFICATION.md: Z within 10 % for 1 <= T <= 3.3; H within 0.05 for tau <= 3.
   EXPECT_LT(best, 0.10);
   EXPECT_LT(worst_h, 0.05);
+  // The film speed limit (docs/lbm.md) is a guard for sub-cell sheets; it must not shape the
+  // verification result: here it never acts.
+  EXPECT_EQ(s.film_limited_cell_steps(), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Precision, DamBreak,
