@@ -252,6 +252,11 @@ ReportModel build_model(const io::Result& r, const std::string& dir) {
       "The capacities come from the catalog; shipped strengths are illustrative unless a source is named. The verdict "
       "does not replace the checks required by the applicable design code.",
   };
+  const double mass_scale = r.meta.resolution.get("barrier_mass_scale", 1.0);
+  if (mass_scale > 1.0)
+    m.limits.push_back("The barrier's node masses were scaled by " + fmt_number(mass_scale, 3) +
+                       " for inertia only (numerics.barrier_mass_scale; the net's weight is physical): the net answers "
+                       "the impact more slowly than the real one would; docs/quality.md gives the measured effect on the loads.");
   return m;
 }
 

@@ -312,6 +312,14 @@ void define_scene_schema(Schema& S) {
            "sub-steps per coupled step, implicit generalised-alpha otherwise; docs/shell.md), "
            "central_difference (explicit, automatic sub-steps), generalized_alpha (implicit, damps "
            "unresolved high modes) or newmark (implicit average acceleration).").SET(numerics.shell_integrator);
+  key("numerics.barrier_mass_scale", T::real).def(1.0).ge(1).le(1e4)
+      .doc("Node mass scaling of the barrier: factor s on the shell's lumped nodal masses as they enter "
+           "inertia (shell steps, stable-step estimate, grain-node contacts); the net's weight and the "
+           "reported kinetic energy keep the physical mass. Raises the shell's explicit step and each "
+           "grain-node contact's stable step by sqrt(s), so the contact sub-cycle takes fewer steps; "
+           "the net weighs ~1e-5 of the debris, so its inertia hardly enters the loads. 1: off. "
+           "Measured effect on the results: docs/quality.md, \"Node mass scaling\".")
+      .SET(numerics.barrier_mass_scale);
   key("numerics.end_time", T::real, "s").def(20.0).gt(0).le(1e4)
       .doc("Cap on simulated time (SPEC Sec. 3: 20 s).").SET(numerics.end_time_s);
   key("numerics.early_stop", T::boolean).def(true)

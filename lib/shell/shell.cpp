@@ -23,6 +23,8 @@ void validate(const ShellConfig& c) {
   if (!(m.E_Pa > 0)) is.push_back({"", "barrier.youngs_modulus", std::to_string(m.E_Pa) + " Pa", "must be > 0"});
   if (!(m.nu >= 0 && m.nu < 0.5)) is.push_back({"", "barrier.poisson_ratio", std::to_string(m.nu), "must be in [0, 0.5)"});
   if (!(m.density_kg_m3 > 0)) is.push_back({"", "barrier.density", std::to_string(m.density_kg_m3) + " kg/m^3", "must be > 0"});
+  if (!(m.mass_scale >= 1 && m.mass_scale <= 1e4))
+    is.push_back({"", "numerics.barrier_mass_scale", std::to_string(m.mass_scale), "must be in [1, 10000] (1: no node mass scaling)"});
   if (!(m.rim_stiffening >= 1)) is.push_back({"", "barrier.rim_stiffening", std::to_string(m.rim_stiffening), "must be >= 1"});
   const auto& d = c.damping;
   if (d.model != "none" && d.model != "rayleigh") is.push_back({"", "barrier.damping", d.model, "must be none or rayleigh"});
@@ -97,6 +99,8 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
       for (int q = 0; q < kPatchSize; ++q)
         fb_off_[fill[mesh_.patch[e][q]]++] = ((e / kBatch * kPatchSize + q) * 3) * kBatch + e % kBatch;
   }
+  mass_phys_ = mass_;
+  for (double& mk : mass_) mk *= mc.mass_scale;
   inv_mass_.assign(nn, 0.0);
   for (int i = 0; i < nn; ++i) inv_mass_[i] = mesh_.fixed[i] ? 0.0 : 1.0 / mass_[i];
   free_w_.assign(nn, 0.0);
@@ -122,6 +126,9 @@ Shell::Shell(const ShellConfig& config) : config_(config) {
             "), nu = ", mc.nu, ", rho = ", mc.density_kg_m3, " kg/m^3, area ", area, " m^2, mass ",
             mc.density_kg_m3 * mc.thickness_m * area, " kg, membrane wave speed ", c_m, " m/s, ",
             nq, " quadrature points per element");
+  if (mc.mass_scale != 1.0)
+    log::info("shell: node mass scaling x", mc.mass_scale, " on inertia (weight and reported kinetic energy from the ",
+              "physical mass): explicit stable step x", std::sqrt(mc.mass_scale));
   if (config_.damping.model == "rayleigh") {
     beta_ = config_.damping.beta_s;
     alpha_ = config_.damping.alpha_1_s;
@@ -412,7 +419,8 @@ void Shell::set_element_material(int e, double h, double E) {
   for (int q = 0; q < nq; ++q) Ae += ref_[size_t(e) * nq + q].dA_m2;
   const double h_old = mat_[e].Cm > 0 ? std::sqrt(12 * mat_[e].Db / mat_[e].Cm) : 0.0;
   for (int k : mesh_.tri[e]) {
-    mass_[k] += rho * (h - h_old) * Ae / 3.0;
+    mass_phys_[k] += rho * (h - h_old) * Ae / 3.0;
+    mass_[k] = config_.material.mass_scale * mass_phys_[k];
     inv_mass_[k] = mesh_.fixed[k] ? 0.0 : 1.0 / mass_[k];
   }
   mat_[e] = {E * h / (1 - nu * nu), E * h * h * h / (12 * (1 - nu * nu)), nu};
@@ -429,11 +437,22 @@ Energies Shell::energies() const {
   fx.resize(n_nodes()); fy.resize(n_nodes()); fz.resize(n_nodes());
   internal_forces(x_m.data(), y_m.data(), z_m.data(), fx.data(), fy.data(), fz.data(), &e.membrane_J,
                   &e.bending_J, &e.rim_membrane_J);
-  for (int i = 0; i < n_nodes(); ++i)
-    e.kinetic_J += 0.5 * mass_[i] * (vx_m_s[i] * vx_m_s[i] + vy_m_s[i] * vy_m_s[i] + vz_m_s[i] * vz_m_s[i]);
+  for (int i = 0; i < n_nodes(); ++i) {
+    const double v2 = vx_m_s[i] * vx_m_s[i] + vy_m_s[i] * vy_m_s[i] + vz_m_s[i] * vz_m_s[i];
+    e.kinetic_J += 0.5 * mass_phys_[i] * v2;
+    e.kinetic_inertial_J += 0.5 * mass_[i] * v2;
+  }
   e.external_work_J = work_ext_;
   e.damping_dissipated_J = work_damp_;
   return e;
+}
+
+void Shell::add_gravity_forces(const Vec3& g, double* fx, double* fy, double* fz) const {
+  for (int i = 0; i < n_nodes(); ++i) {
+    fx[i] += mass_phys_[i] * g.x();
+    fy[i] += mass_phys_[i] * g.y();
+    fz[i] += mass_phys_[i] * g.z();
+  }
 }
 
 void Shell::reactions(std::vector<double>& rx, std::vector<double>& ry, std::vector<double>& rz) const {

@@ -21,6 +21,13 @@ struct MaterialConfig {
   double nu = 0.3;                ///< Poisson ratio (paper silent; 0.3 steel-like default)
   double density_kg_m3 = 1000.0;  ///< shell density (net mass per area / h_s); default 10 kg/m^2 at h = 0.01 m
   double rim_stiffening = 10.0;   ///< modulus factor on rim-band elements (SPEC default 10x)
+  /// Node mass scaling (a standard device of explicit structural dynamics): factor s >= 1 on the
+  /// lumped nodal masses as they enter inertia only (explicit and implicit steps, the stable-step
+  /// and frequency estimates, mass_kg() and so the grain-node contact). The net's weight
+  /// (add_gravity_forces) and the kinetic energy reported as Energies::kinetic_J keep the
+  /// physical mass. Raises the explicit stable step, and each grain-node contact's, by sqrt(s).
+  /// 1: off. (docs/coupling.md, "Node mass scaling".)
+  double mass_scale = 1.0;
 };
 
 /// Damping. model "none" or "rayleigh": C = alpha M + beta K.
@@ -97,8 +104,12 @@ struct ShellConfig {
 };
 
 /// Energies (J). external_work: integral of f_ext . dx since construction (trapezoidal).
+/// kinetic_J: with the physical node masses (what the net itself carries); kinetic_inertial_J:
+/// with the inertial (mass-scaled) masses, the term that closes the energy balance
+/// external work = strain + kinetic_inertial + damping. Equal when MaterialConfig::mass_scale = 1.
 struct Energies {
   double membrane_J = 0, bending_J = 0, kinetic_J = 0, rim_membrane_J = 0;
+  double kinetic_inertial_J = 0;
   double external_work_J = 0, damping_dissipated_J = 0;
   double strain_J() const { return membrane_J + bending_J; }
 };
@@ -135,7 +146,16 @@ class Shell {
   /// at the current positions x_n and applies them over [t_n - dt/2, t_n + dt/2] (leapfrog): a
   /// force written between two steps also replaces the held force in the last half kick.
   std::vector<double> fx_ext_N, fy_ext_N, fz_ext_N;
-  const std::vector<double>& mass_kg() const { return mass_; }  ///< lumped nodal mass (kg)
+  /// Lumped nodal mass as it enters inertia (kg): the physical mass times
+  /// MaterialConfig::mass_scale. The grain-node contact takes it for its stable step and its
+  /// effective mass, since the node moves with this inertia.
+  const std::vector<double>& mass_kg() const { return mass_; }
+  /// Lumped nodal mass of the physical net (kg), rho h A_e / 3 per element corner (weight).
+  const std::vector<double>& physical_mass_kg() const { return mass_phys_; }
+  double mass_scale() const { return config_.material.mass_scale; }
+  /// Add the net's own weight m_phys g (N) at every node to fx/fy/fz (physical mass: node mass
+  /// scaling changes inertia, not the load).
+  void add_gravity_forces(const Vec3& g_m_s2, double* fx, double* fy, double* fz) const;
   double time_s() const { return time_s_; }
 
   /// Internal forces dU/dx (N) at the current state into fx, fy, fz (size n_nodes); returns
@@ -250,7 +270,8 @@ class Shell {
   std::vector<QpRefBatch> ref_b_;       // n_batches * nq
   std::vector<MaterialBatch> mat_b_;    // n_batches
   void set_batch_lane(int e);           // copy ref_/mat_ of element e into its lane(s)
-  std::vector<double> mass_;            // per node (kg)
+  std::vector<double> mass_;            // per node (kg), inertial: mass_scale x mass_phys_
+  std::vector<double> mass_phys_;       // per node (kg), physical
   std::vector<double> inv_mass_;        // per node: 1 / mass, 0 at fixed nodes (explicit step)
   std::vector<int> free_nodes_;         // nodes whose translations are free, ascending
   std::vector<double> free_w_;          // per node: 1 free, 0 fixed (masks of the explicit step)

@@ -246,6 +246,7 @@ void build_barrier(Model& m, const scene::Scene& s) {
   c.material.nu = b.poisson_ratio;
   c.material.density_kg_m3 = m.shell_density_kg_m3;
   c.material.rim_stiffening = b.rim_stiffening;
+  c.material.mass_scale = s.numerics.barrier_mass_scale;
   if (b.damping_ratio > 0) {
     c.damping.model = "rayleigh";
     c.damping.damping_ratio = b.damping_ratio;
@@ -371,6 +372,15 @@ Model build_model(const scene::Scene& s, const scene::Catalog& catalog, int thre
   }
   m.plan.push_back(fmt("time step: outer %.4g s, DEM %.4g s x %.0f sub-steps", m.dt_outer_s, m.dt_dem_s, m.n_sub) +
                    (m.fluid ? " (outer = fluid step)" : " (no fluid: outer = 1 ms or 50 DEM steps)"));
+  if (m.shell) {
+    const double ms = s.numerics.barrier_mass_scale;
+    double net_kg = 0;
+    for (double mk : m.shell->physical_mass_kg()) net_kg += mk;
+    m.plan.push_back(ms == 1.0 ? fmt("barrier node mass scaling: off (numerics.barrier_mass_scale = 1; net %.3g kg)", net_kg)
+                               : fmt("barrier node mass scaling x%g on the nodes' inertia (net %.3g kg, inertial %.3g kg; "
+                                     "its weight and reported kinetic energy from the physical mass): shell and "
+                                     "grain-node stable steps x%.3g", ms, net_kg, ms * net_kg, std::sqrt(ms)));
+  }
   if (m.shell && m.grains)
     m.plan.push_back("barrier: shell at rest until the first grain contact, then one shell step (" +
                      s.numerics.shell_integrator + ") per DEM sub-step with that sub-step's contact forces");

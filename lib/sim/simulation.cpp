@@ -235,6 +235,9 @@ io::Result run(Model& m, const RunOptions& opt) {
   }
   io::Result res;
   Recorder rec(m, res);
+  // Node mass scaling of the barrier (numerics.barrier_mass_scale): a resolution choice, recorded
+  // beside the steps it sets (1: off).
+  if (m.shell) res.meta.resolution.set("barrier_mass_scale", m.shell->mass_scale(), "1", "factor on the net nodes' inertia");
   const int every = std::max(1, static_cast<int>(std::lround(sc.output.interval_s / m.dt_outer_s)));
   const double dt_sample = every * m.dt_outer_s;
   if (sc.numerics.early_stop) log::info("run: ", settle_rule_text(sc.numerics.settle_window_s, sc.numerics.settle_tolerance));
