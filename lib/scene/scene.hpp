@@ -130,6 +130,7 @@ struct Numerics {
   std::optional<double> dem_dt_s;         // numerics.dem_dt
   std::optional<double> dem_dt_factor;    // numerics.dem_dt_factor (default: quality)
   std::string shell_integrator;           // numerics.shell_integrator
+  double subgrid_cs = -1;                // numerics.subgrid_cs (< 0: auto rule of lib/lbm)
   double barrier_mass_scale = 1;          // numerics.barrier_mass_scale (inertia factor on the net's nodes)
   double end_time_s = 0;                  // numerics.end_time
   bool early_stop = false;                // numerics.early_stop

@@ -320,6 +320,12 @@ void define_scene_schema(Schema& S) {
            "the net weighs ~1e-5 of the debris, so its inertia hardly enters the loads. 1: off. "
            "Measured effect on the results: docs/quality.md, \"Node mass scaling\".")
       .SET(numerics.barrier_mass_scale);
+  key("numerics.subgrid_cs", T::real).def(-1.0).ge(-1).le(1)
+      .doc("Smagorinsky constant C_s of the fluid's subgrid viscosity (C_s dx)^2 |S|; interface "
+           "cells take 3 C_s. -1: auto, 0.1 where the free-surface fluid's tau - 1/2 is below 0.01 "
+           "and off otherwise (docs/lbm.md); 0: off; > 0: this C_s at every resolution, e.g. to "
+           "keep the model fixed along a dx ladder (docs/quality.md).")
+      .SET(numerics.subgrid_cs);
   key("numerics.end_time", T::real, "s").def(20.0).gt(0).le(1e4)
       .doc("Cap on simulated time (SPEC Sec. 3: 20 s).").SET(numerics.end_time_s);
   key("numerics.early_stop", T::boolean).def(true)
