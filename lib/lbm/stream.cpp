@@ -239,19 +239,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           }
         }
         dmr[v] = iface ? dm : 0.0;
-        // A droplet (interface cell without liquid neighbours whose interface neighbours have
-        // none either) cannot move on the lattice: under gravity it would gain speed in place
-        // without bound. Its weight is cancelled instead (docs/lbm.md "Standard case").
-        if (iface && cls_c == 1 && !attached) {
-          T r = 1;
-          for (int q = 0; q < Q; ++q) r += fr[q][v];
-          drop[v] = r;
-          any_drop = true;
-        }
-        // Film speed limit (docs/lbm.md "Film speed limit"): an interface cell without a liquid
-        // neighbour faster than film_u2_ (squared lattice speed) collides from the equilibrium
-        // of its own density at the limit speed along its own direction.
-        if (iface && cls_c == 1 && film_u2_ > 0) {
+        if (iface && cls_c == 1) {  // no liquid neighbour: a film, sheet or droplet
           T r = 1, jx = 0, jy = 0, jz = 0;
           for (int q = 0; q < Q; ++q) {
             const T f = fr[q][v];
@@ -260,8 +248,18 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
             jy += T(ey[q]) * f;
             jz += T(ez[q]) * f;
           }
+          // A droplet (its interface neighbours have no liquid neighbour either) cannot move on
+          // the lattice: under gravity it would gain speed in place without bound. Its weight is
+          // cancelled instead (docs/lbm.md "Standard case").
+          if (!attached) {
+            drop[v] = r;
+            any_drop = true;
+          }
+          // Film speed limit (docs/lbm.md "Film speed limit"): faster than film_u2_ (squared
+          // lattice speed), it collides from the equilibrium of its own density at the limit
+          // speed along its own direction.
           const double u2 = double(jx * jx + jy * jy + jz * jz) / double(r * r);
-          if (u2 > film_u2_) {
+          if (film_u2_ > 0 && u2 > film_u2_) {
             const T sc = T(std::sqrt(film_u2_ / u2)) / r;
             for (int q = 0; q < Q; ++q) fr[q][v] = feq_shifted<T>(q, r, jx * sc, jy * sc, jz * sc);
             lim_n += 1.0;
