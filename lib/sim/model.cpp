@@ -175,7 +175,7 @@ void build_fluid(Model& m, const scene::Scene& s) {
   c.u_max_expected_m_s = m.expected_speed_m_s;
   c.u_lattice_max = s.numerics.mach_max / std::sqrt(3.0);
   c.tau_max = s.numerics.tau_max;
-  c.smagorinsky_cs = s.numerics.subgrid_cs < 0 ? -1.0 : s.numerics.subgrid_cs;
+  c.smagorinsky_cs = s.numerics.subgrid_cs;  // < 0: the fluid's auto rule
   c.precision = s.numerics.precision;
   c.free_surface = true;
   auto& geo = c.geometry;
