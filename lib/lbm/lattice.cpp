@@ -1,4 +1,6 @@
-// Lattice set-up (voxelisation, initial state, ghosts, bricks) and per-cell queries.
+// Lattice set-up (voxelisation, initial state, ghosts, bricks), per-cell queries, the Mach watch
+// and the step. The fields the coupling writes (force, viscosity override, velocity targets,
+// set state) are in fields.cpp.
 #include "lbm/lattice.hpp"
 
 #include <algorithm>
@@ -497,78 +499,6 @@ double Lattice<T>::bytes_per_cell() const {
 }
 
 template <class T>
-void Lattice<T>::enable_external_force() {
-  if (force_.empty()) force_.assign(3 * std::size_t(n_), T(0));
-  refresh_bricks();
-}
-template <class T>
-void Lattice<T>::set_force_lu(std::int64_t c, const Vec3& F) {
-  if (force_.empty()) enable_external_force();
-  force_[3 * c] = T(F.x());
-  force_[3 * c + 1] = T(F.y());
-  force_[3 * c + 2] = T(F.z());
-}
-template <class T>
-void Lattice<T>::clear_forces() {
-  std::fill(force_.begin(), force_.end(), T(0));
-}
-template <class T>
-void Lattice<T>::enable_tau_override() {
-  if (tau_ovr_.empty()) tau_ovr_.assign(std::size_t(n_), T(0));
-  refresh_bricks();
-}
-template <class T>
-void Lattice<T>::set_tau_override(std::int64_t c, double tau) {
-  if (tau_ovr_.empty()) enable_tau_override();
-  tau_ovr_[c] = T(tau);
-}
-template <class T>
-void Lattice<T>::clear_tau_overrides() {
-  std::fill(tau_ovr_.begin(), tau_ovr_.end(), T(0));
-}
-
-template <class T>
-int Lattice<T>::brick_of(std::int64_t c) const {
-  int i, j, k;
-  coords(c, i, j, k);
-  return i / BX + nbx_ * (j / BY + nby_ * (k / BZ));
-}
-
-template <class T>
-void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double weight) {
-  if (tgt_.empty()) {
-    tgt_.assign(4 * std::size_t(n_), T(0));
-    tgt_force_.assign(3 * std::size_t(n_), T(0));
-    brick_tgt_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
-  }
-  const double w = std::clamp(weight, 0.0, 1.0);
-  if (!(w > 0.0)) return;
-  if (tgt_[4 * c + 3] == T(0)) {
-    tgt_cells_.push_back(c);
-    ++brick_tgt_[brick_of(c)];
-  }
-  tgt_[4 * c] = T(u.x());
-  tgt_[4 * c + 1] = T(u.y());
-  tgt_[4 * c + 2] = T(u.z());
-  tgt_[4 * c + 3] = T(w);
-}
-
-template <class T>
-void Lattice<T>::clear_velocity_targets() {
-  for (auto c : tgt_cells_) {
-    for (int a = 0; a < 4; ++a) tgt_[4 * c + a] = T(0);
-    --brick_tgt_[brick_of(c)];
-  }
-  tgt_cells_.clear();
-}
-
-template <class T>
-Vec3 Lattice<T>::applied_target_force_lu(std::int64_t c) const {
-  if (tgt_force_.empty()) return Vec3::Zero();
-  return Vec3(tgt_force_[3 * c], tgt_force_[3 * c + 1], tgt_force_[3 * c + 2]);
-}
-
-template <class T>
 Vec3 Lattice<T>::momentum_lu() const {
   Vec3 P = Vec3::Zero();
   for (int k = 0; k < nz_; ++k)
@@ -615,13 +545,6 @@ void Lattice<T>::check_finite(double t_s) const {
           }
         }
   }
-}
-
-template <class T>
-void Lattice<T>::set_equilibrium_lu(std::int64_t c, double rho, const Vec3& u) {
-  for (int q = 0; q < Q; ++q) src_[q * n_ + c] = T(feq_shifted<double>(q, rho, u.x(), u.y(), u.z()));
-  if (free_surface_ && (flags_[c] == kInterface || flags_[c] == kLiquid))
-    mass_[c] = double(phi_[c]) * rho;
 }
 
 template <class T>
