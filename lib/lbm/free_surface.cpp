@@ -51,7 +51,7 @@ void Lattice<T>::free_surface_update() {
             const std::int64_t c = index(i, j, k);
             if (flags_[c] != kInterface) continue;
             th_iface_[tid].push_back(c);
-            const double rho = rho_of(d, c);
+            const double rho = rho_if_[c];  // this step's density, from the collision
             bool gas_nb = false, fluid_nb = false, liquid_nb = false;
             for (int q = 1; q < Q; ++q) {
               const int t = flags_[c + off_[q]] & kTypeMask;
@@ -118,6 +118,7 @@ void Lattice<T>::free_surface_update() {
     for (int p = 0; p < Q; ++p) d[p * n + m] = T(feq_shifted<double>(p, r, ux, uy, uz));
     mass_[m] = 0.0;
     phi_[m] = T(0);
+    rho_if_[m] = T(r);
     if (!tau_state_.empty()) tau_state_[m] = cp_.tau_max;
   }
   // 2c. Emptied cells: liquid neighbours -> interface with their full mass.
@@ -129,6 +130,7 @@ void Lattice<T>::free_surface_update() {
         if (flags_[m] == kLiquid) {
           flags_[m] = kInterface;
           mass_[m] = rho_of(d, m);
+          rho_if_[m] = T(mass_[m]);
         }
       }
     }
@@ -209,7 +211,7 @@ void Lattice<T>::free_surface_update() {
             phi_[c] = T(1);
           } else if (f == kInterface) {
             any = true;
-            phi_[c] = T(mass_[c] / rho_of(d, c));
+            phi_[c] = T(mass_[c] / rho_if_[c]);
             nbcls_[c] = classify(c);
           } else {
             phi_[c] = T(0);
@@ -228,6 +230,7 @@ void Lattice<T>::free_surface_update() {
   active_.clear();
   for (int b = 0; b < nb; ++b)
     if (brick_active_[b]) active_.push_back(b);
+  build_units();
   fill_ghost_state();
 }
 

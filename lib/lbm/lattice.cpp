@@ -96,6 +96,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   if (free_surface_) {
     mass_.assign(n_, 0.0);
     phi_.assign(n_, T(0));
+    rho_if_.assign(n_, T(1));
     nbcls_.assign(n_, 0);
   }
   if (cp_.kind == RheoKind::bingham_capped) tau_state_.assign(n_, cp_.tau_max);
@@ -109,6 +110,8 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
     th_iface_[t].reserve(1 << 16);
   }
   new_iface_.reserve(1 << 14);
+  active_.reserve(std::size_t(nbx_) * nby_ * nbz_);  // both at most one entry per brick
+  units_.reserve(std::size_t(nbx_) * nby_ * nbz_);
   build_flags(cfg, conv);
   build_ghost_pairs();
   init_fluid(cfg, conv);
@@ -340,7 +343,25 @@ void Lattice<T>::refresh_bricks() {
   active_.clear();
   for (int b = 0; b < nb; ++b)
     if (brick_active_[b]) active_.push_back(b);
+  build_units();
   refresh_interior_rows();
+}
+
+template <class T>
+void Lattice<T>::build_units() {
+  // Runs of fast bricks along x in one brick row become one unit: long rows keep the 38
+  // population streams sequential for count * BX cells instead of one cache line each.
+  units_.clear();
+  const int na = int(active_.size());
+  for (int a = 0; a < na;) {
+    int e = a + 1;
+    if (brick_fast_[active_[a]])
+      while (e < na && active_[e] == active_[e - 1] + 1 && active_[e] % nbx_ != 0 &&
+             brick_fast_[active_[e]])
+        ++e;
+    units_.push_back({a, e - a});
+    a = e;
+  }
 }
 
 template <class T>
@@ -490,7 +511,7 @@ int Lattice<T>::count_gas_liquid_contacts() const {
 template <class T>
 double Lattice<T>::bytes_per_cell() const {
   double b = 2.0 * Q * sizeof(T) + 1.0;  // two population copies + flags
-  if (!mass_.empty()) b += sizeof(double) + sizeof(T) + 1;  // mass, fill, neighbourhood class
+  if (!mass_.empty()) b += sizeof(double) + 2 * sizeof(T) + 1;  // mass, fill, density, class
   if (!tau_state_.empty()) b += sizeof(T);
   if (!force_.empty()) b += 3 * sizeof(T);
   if (!tau_ovr_.empty()) b += sizeof(T);

@@ -119,11 +119,12 @@ class Lattice final : public LatticeBase {
   void init_fluid(const FluidConfig& cfg, const Converter& conv);
   void build_ghost_pairs();
   void refresh_bricks();
+  void build_units();  // units_ from active_ and brick_fast_ (lattice.cpp)
   // step parts
   void fill_ghost_populations(T* f);          // lattice.cpp
   void fill_ghost_state();                    // lattice.cpp
   void stream_collide();                      // stream.cpp
-  void collide_brick_fast(int b);             // stream.cpp
+  void collide_run_fast(int b, int nb);       // stream.cpp: nb fast x-neighbour bricks from b
   // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
   double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
@@ -149,6 +150,10 @@ class Lattice final : public LatticeBase {
   std::vector<std::uint8_t> flags_;
   std::vector<double> mass_;   // interface mass (free surface)
   std::vector<T> phi_;         // fill level of the previous step (free surface)
+  // Density of each interface cell after this step's collision (written by the collision, and
+  // by the conversions for cells that become interface), so the free-surface update does not
+  // gather the 19 populations again (free surface).
+  std::vector<T> rho_if_;
   // Neighbourhood class of interface cells for the mass exchange (Thuerey 2007, Table 4.1):
   // 0 standard, 1 no liquid neighbour, 2 no gas neighbour. Set with the fill levels.
   std::vector<std::uint8_t> nbcls_;
@@ -170,6 +175,9 @@ class Lattice final : public LatticeBase {
   // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).
   std::vector<std::uint16_t> brick_rows_;
   std::vector<int> active_;
+  // Work units of the step: {first active index, count}; count > 1 joins active bricks that are
+  // x-neighbours (same brick row) and all fast, collided as rows of count * BX cells.
+  std::vector<std::array<int, 2>> units_;
   CollisionParams<T> cp_;
   T gx_, gy_, gz_;
   std::array<Vec3, 6> wall_u_lu_;

@@ -21,14 +21,25 @@ using namespace d3q19;
 
 template <class T>
 void Lattice<T>::stream_collide() {
-  const int na = int(active_.size());
+  const int na = int(active_.size()), nu = int(units_.size());
   double out = 0.0, lim_n = 0.0, lim_e = 0.0;
-#pragma omp parallel for schedule(dynamic, 2) reduction(+ : out, lim_n, lim_e) if (na >= 64)
-  for (int a = 0; a < na; ++a) {
-    const int b = active_[a];
-    // Bricks holding velocity targets take the general path; all others keep theirs.
-    if (brick_fast_[b] && (brick_tgt_.empty() || brick_tgt_[b] == 0)) collide_brick_fast(b);
-    else out += collide_brick_general(b, lim_n, lim_e);
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
+  for (int u = 0; u < nu; ++u) {
+    const int a0 = units_[u][0], cnt = units_[u][1];
+    // Bricks holding velocity targets take the general path; all others keep theirs. A run of
+    // fast bricks is collided in stretches free of targets.
+    for (int a = a0; a < a0 + cnt;) {
+      const int b = active_[a];
+      if (brick_fast_[b] && (brick_tgt_.empty() || brick_tgt_[b] == 0)) {
+        int e = a + 1;
+        while (e < a0 + cnt && (brick_tgt_.empty() || brick_tgt_[active_[e]] == 0)) ++e;
+        collide_run_fast(b, e - a);
+        a = e;
+      } else {
+        out += collide_brick_general(b, lim_n, lim_e);
+        ++a;
+      }
+    }
   }
   mass_out_ += out;
   film_limited_ += std::int64_t(lim_n);
@@ -36,9 +47,10 @@ void Lattice<T>::stream_collide() {
 }
 
 template <class T>
-void Lattice<T>::collide_brick_fast(int b) {
+void Lattice<T>::collide_run_fast(int b, int nb) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
-  const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
+  const int i1 = std::min(i0 + nb * BX, nx_), j1 = std::min(j0 + BY, ny_),
+            k1 = std::min(k0 + BZ, nz_);
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) collide_row_pull(index(i0, j, k), i1 - i0);
 }
@@ -84,6 +96,26 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) {
       const std::int64_t c0 = index(i0, j, k);
+      {
+        // Prefetch the next row's populations (the pull below waits on these cache misses:
+        // a brick row is one or two cache lines per direction, too short for the hardware
+        // prefetcher to follow 19 streams).
+        const std::int64_t cn = j + 1 < j1 ? c0 + sx_ : index(i0, j0, k + 1);
+        for (int q = 0; q < Q; ++q) {
+          const T* p = s + q * n + cn - off_[q];
+          __builtin_prefetch(p);
+          __builtin_prefetch(p + BX - 1);
+          // The cell's own outgoing populations (bounce-back, mass exchange).
+          __builtin_prefetch(s + q * n + cn);
+          __builtin_prefetch(s + q * n + cn + BX - 1);
+        }
+        if (ts) __builtin_prefetch(ts + cn), __builtin_prefetch(ts + cn + BX - 1);
+        if (fs) {
+          __builtin_prefetch(mass_.data() + cn);
+          __builtin_prefetch(mass_.data() + cn + BX - 1);
+          __builtin_prefetch(phi_.data() + cn);
+        }
+      }
       if (rows & (1u << ((j - j0) + BY * (k - k0)))) {
         collide_row_pull(c0, nv);  // interior row: no lane needs a boundary rule
         continue;
@@ -239,6 +271,12 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           }
         }
         dmr[v] = iface ? dm : 0.0;
+        if (iface && cls_c != 1) {
+          // The collision keeps the density: the free-surface update reads it from here.
+          T r = 1;
+          for (int q = 0; q < Q; ++q) r += fr[q][v];
+          rho_if_[c] = r;
+        }
         if (iface && cls_c == 1) {  // no liquid neighbour: a film, sheet or droplet
           T r = 1, jx = 0, jy = 0, jz = 0;
           for (int q = 0; q < Q; ++q) {
@@ -251,6 +289,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           // A droplet (its interface neighbours have no liquid neighbour either) cannot move on
           // the lattice: under gravity it would gain speed in place without bound. Its weight is
           // cancelled instead (docs/lbm.md "Standard case").
+          rho_if_[c] = r;  // the film limit below keeps it
           if (!attached) {
             drop[v] = r;
             any_drop = true;
