@@ -135,7 +135,9 @@ TEST_P(HardCases, FinishesConservedOrStopsNamingTheModule) {
   double es = 0.0;
   if (m.shell) {
     const auto e = m.shell->energies();
-    es = e.strain_J() + e.kinetic_J;
+    // The work the flow did on the net is strain + kinetic energy of the inertial (possibly
+    // scaled, numerics.barrier_mass_scale) node masses; equal to the physical one at scale 1.
+    es = e.strain_J() + e.kinetic_inertial_J;
   }
   const double released = pe0 - potential_energy_J(m);
   std::printf("BD_HARD: %s | exit 0 | t_end %.2f s | wall %.0f s | first contact %.3f s | mass err %.2e | grains in %.0f out %.0f"
