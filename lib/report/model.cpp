@@ -257,6 +257,26 @@ ReportModel build_model(const io::Result& r, const std::string& dir) {
     m.limits.push_back("The barrier's node masses were scaled by " + fmt_number(mass_scale, 3) +
                        " for inertia only (numerics.barrier_mass_scale; the net's weight is physical): the net answers "
                        "the impact more slowly than the real one would; docs/quality.md gives the measured effect on the loads.");
+  // What the quality preset's resolution is known to cost in accuracy on the standard load case
+  // (docs/quality.md, "Quality presets": settled 20 s ladders, three grain seeds per lattice).
+  const std::string quality = r.meta.label("quality");
+  if (quality == "draft")
+    m.limits.push_back(
+        "Draft quality (lattice 0.19 m for the standard channel): on the standard load case the stationary force "
+        "read 10 +/- 4.5 % below a lattice twice as fine (rigid barrier, three grain seeds, 20 s) and 4.6 +/- 3.3 % "
+        "above standard quality on the paper net; the largest smoothed force agreed within about 4 %, the deposit "
+        "held behind the barrier was 20 % lighter. No lattice tested gives a converged stationary force "
+        "(docs/quality.md).");
+  else if (quality == "standard")
+    m.limits.push_back(
+        "Standard quality: on the standard load case a lattice close to standard (0.135 m) read the stationary "
+        "force 14 +/- 4 % below a lattice of 0.095 m (rigid barrier, three grain seeds, 20 s), the retained deposit "
+        "7 % lighter; the largest smoothed force agreed within about 4 %. No lattice tested gives a converged "
+        "stationary force (docs/quality.md).");
+  else if (quality == "fine")
+    m.limits.push_back(
+        "Fine quality: no finer lattice has been run to the settled state; between neighbouring lattices of the "
+        "ladders run so far the stationary force changed by up to 17 % (docs/quality.md).");
   return m;
 }
 

@@ -112,6 +112,30 @@ TEST(ReportHtml, EscapesTextAndRejectsBadTemplates) {
   EXPECT_THROW(report::write_report("/tmp", r, {"docx"}), bd::InputError);
 }
 
+// The model limits state the measured resolution error of the run's quality preset (numbers
+// from docs/quality.md) and say nothing where the run names no preset.
+TEST(ReportModel, LimitsStateThePresetsMeasuredError) {
+  io::Result r = io::make_synthetic({.n_grains = 10, .node_spacing_m = 0.5, .n_times = 50});
+  auto find = [](const report::ReportModel& m, const std::string& what) {
+    for (const auto& l : m.limits)
+      if (l.find(what) != std::string::npos) return true;
+    return false;
+  };
+  for (auto& t : r.meta.labels)
+    if (t.key == "quality") t.value = "draft";
+  EXPECT_TRUE(find(report::build_model(r, "/nonexistent"), "Draft quality"));
+  for (auto& t : r.meta.labels)
+    if (t.key == "quality") t.value = "standard";
+  const auto ms = report::build_model(r, "/nonexistent");
+  EXPECT_TRUE(find(ms, "Standard quality"));
+  EXPECT_FALSE(find(ms, "Draft quality"));
+  for (auto& t : r.meta.labels)
+    if (t.key == "quality") t.value = "";
+  const auto mn = report::build_model(r, "/nonexistent");
+  EXPECT_FALSE(find(mn, "quality:") || find(mn, "Draft quality") || find(mn, "Standard quality") ||
+               find(mn, "Fine quality"));
+}
+
 TEST(ReportCompare, RanksByUtilisationAndWritesAllFiles) {
   io::Result a = io::make_synthetic({.n_grains = 10, .node_spacing_m = 0.5, .n_times = 200});
   io::Result b = a;
