@@ -1,6 +1,6 @@
 // Quality presets (SPEC Sec. 6): the resolution a run uses when the scene does not set it.
-// Values are provisional until the convergence study (issue 8) sets them from measured error;
-// docs/quality.md records the table and its status.
+// Values are checked against settled seeded dx ladders and a draft/standard comparison on the
+// paper net; docs/quality.md records the measured errors (also printed in the report).
 #pragma once
 #include <string>
 
