@@ -271,17 +271,17 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           }
         }
         dmr[v] = iface ? dm : 0.0;
-        if (iface && cls_c != 1) {
-          // The collision keeps the density: the free-surface update reads it from here.
-          T r = 1;
+        // The density of an interface cell: the collision, the droplet rule and the film limit
+        // below keep it, so the free-surface update reads it from here.
+        T r = 1;
+        if (iface) {
           for (int q = 0; q < Q; ++q) r += fr[q][v];
           rho_if_[c] = r;
         }
         if (iface && cls_c == 1) {  // no liquid neighbour: a film, sheet or droplet
-          T r = 1, jx = 0, jy = 0, jz = 0;
+          T jx = 0, jy = 0, jz = 0;
           for (int q = 0; q < Q; ++q) {
             const T f = fr[q][v];
-            r += f;
             jx += T(ex[q]) * f;
             jy += T(ey[q]) * f;
             jz += T(ez[q]) * f;
@@ -289,7 +289,6 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           // A droplet (its interface neighbours have no liquid neighbour either) cannot move on
           // the lattice: under gravity it would gain speed in place without bound. Its weight is
           // cancelled instead (docs/lbm.md "Standard case").
-          rho_if_[c] = r;  // the film limit below keeps it
           if (!attached) {
             drop[v] = r;
             any_drop = true;
