@@ -89,27 +89,20 @@ void Lattice<T>::set_equilibrium_lu(std::int64_t c, double rho, const Vec3& u) {
     mass_[c] = double(phi_[c]) * rho;
 }
 
-template void Lattice<float>::enable_external_force();
-template void Lattice<float>::set_force_lu(std::int64_t, const Vec3&);
-template void Lattice<float>::clear_forces();
-template void Lattice<float>::enable_tau_override();
-template void Lattice<float>::set_tau_override(std::int64_t, double);
-template void Lattice<float>::clear_tau_overrides();
-template int Lattice<float>::brick_of(std::int64_t) const;
-template void Lattice<float>::set_velocity_target_lu(std::int64_t, const Vec3&, double);
-template void Lattice<float>::clear_velocity_targets();
-template Vec3 Lattice<float>::applied_target_force_lu(std::int64_t) const;
-template void Lattice<float>::set_equilibrium_lu(std::int64_t, double, const Vec3&);
-template void Lattice<double>::enable_external_force();
-template void Lattice<double>::set_force_lu(std::int64_t, const Vec3&);
-template void Lattice<double>::clear_forces();
-template void Lattice<double>::enable_tau_override();
-template void Lattice<double>::set_tau_override(std::int64_t, double);
-template void Lattice<double>::clear_tau_overrides();
-template int Lattice<double>::brick_of(std::int64_t) const;
-template void Lattice<double>::set_velocity_target_lu(std::int64_t, const Vec3&, double);
-template void Lattice<double>::clear_velocity_targets();
-template Vec3 Lattice<double>::applied_target_force_lu(std::int64_t) const;
-template void Lattice<double>::set_equilibrium_lu(std::int64_t, double, const Vec3&);
+#define BD_LBM_FIELDS(T)                                                        \
+  template void Lattice<T>::enable_external_force();                            \
+  template void Lattice<T>::set_force_lu(std::int64_t, const Vec3&);            \
+  template void Lattice<T>::clear_forces();                                     \
+  template void Lattice<T>::enable_tau_override();                              \
+  template void Lattice<T>::set_tau_override(std::int64_t, double);             \
+  template void Lattice<T>::clear_tau_overrides();                              \
+  template int Lattice<T>::brick_of(std::int64_t) const;                        \
+  template void Lattice<T>::set_velocity_target_lu(std::int64_t, const Vec3&, double); \
+  template void Lattice<T>::clear_velocity_targets();                           \
+  template Vec3 Lattice<T>::applied_target_force_lu(std::int64_t) const;        \
+  template void Lattice<T>::set_equilibrium_lu(std::int64_t, double, const Vec3&);
+BD_LBM_FIELDS(float)
+BD_LBM_FIELDS(double)
+#undef BD_LBM_FIELDS
 
 }  // namespace bd::lbm
