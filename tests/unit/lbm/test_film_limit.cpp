@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../../verification/lbm/cases.hpp"
 #include "lbm/solver.hpp"
 
 using namespace bd;
@@ -15,16 +16,8 @@ namespace {
 // A one-cell-thick liquid sheet (z = 8) in a periodic 16^3 box without gravity, in lattice
 // units. Every sheet cell touches gas, so all are interface cells without a liquid neighbour.
 FluidConfig sheet_box(double limit) {
-  FluidConfig c;
-  c.dx_m = 1;
-  c.dt_s = 1;
-  c.rho_kg_m3 = 1;
-  c.rheology.name = "newtonian";
-  c.rheology.mu_Pa_s = 0.1 / 3.0;  // tau = 0.6
-  c.u_max_expected_m_s = 0.1;      // u_lattice_max = 0.1: the auto limit is 0.2
-  c.precision = "double";
-  c.gravity_m_s2 = Vec3::Zero();
-  c.hydrostatic_init = false;
+  // tau = 0.6; u_lattice_max = 0.1, so the auto limit is 0.2.
+  FluidConfig c = lbmtest::lattice_config(0.6, "trt", 3.0 / 16.0, "double");
   c.free_surface = true;
   c.film_u_lattice_limit = limit;
   c.geometry.lo_m = Vec3::Zero();
