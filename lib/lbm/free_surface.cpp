@@ -95,7 +95,8 @@ void Lattice<T>::free_surface_update() {
     double rs = 0, jx = 0, jy = 0, jz = 0;
     int cnt = 0;
     for (int q = 1; q < Q; ++q) {
-      const std::int64_t o = m + off_[q];
+      // canon: a periodic ghost holds last step's copy of its source, not these populations
+      const std::int64_t o = canon(m + off_[q]);
       const std::uint8_t f = flags_[o];
       const int t = f & kTypeMask;
       if ((t != kLiquid && t != kInterface) || (f & kNew)) continue;
