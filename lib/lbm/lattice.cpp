@@ -112,6 +112,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   new_iface_.reserve(1 << 14);
   active_.reserve(std::size_t(nbx_) * nby_ * nbz_);  // both at most one entry per brick
   units_.reserve(std::size_t(nbx_) * nby_ * nbz_);
+  run_at_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
   build_flags(cfg, conv);
   build_ghost_pairs();
   init_fluid(cfg, conv);
@@ -208,6 +209,20 @@ void Lattice<T>::build_ghost_pairs() {
           ghost_src_.push_back(s);
         }
       }
+  ghost_pop_dst_.clear();
+  ghost_pop_src_.clear();
+  for (int q = 0; q < Q; ++q)
+    for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
+      int i, j, k;
+      coords(ghost_dst_[p], i, j, k);
+      const int a = i + ex[q], b = j + ey[q], c = k + ez[q];
+      if (a < -1 || a > nx_ || b < -1 || b > ny_ || c < -1 || c > nz_) continue;
+      const bool real = a >= 0 && a < nx_ && b >= 0 && b < ny_ && c >= 0 && c < nz_;
+      const int t = flags_[canon(index(a, b, c))] & kTypeMask;
+      if (!real && t != kSolid && t != kSlip && t < kMoving0) continue;
+      ghost_pop_dst_.push_back(q * n_ + ghost_dst_[p]);
+      ghost_pop_src_.push_back(q * n_ + ghost_src_[p]);
+    }
 }
 
 template <class T>
@@ -298,13 +313,11 @@ std::uint8_t Lattice<T>::classify(std::int64_t c) const {
 
 template <class T>
 void Lattice<T>::fill_ghost_populations(T* f) {
-  const std::int64_t m = std::int64_t(ghost_dst_.size());
-  const std::int64_t n = n_;
-#pragma omp parallel for schedule(static) if (m > 65536)
-  for (std::int64_t p = 0; p < m; ++p) {
-    const std::int64_t d = ghost_dst_[p], s = ghost_src_[p];
-    for (int q = 0; q < Q; ++q) f[q * n + d] = f[q * n + s];
-  }
+  const std::int64_t m = std::int64_t(ghost_pop_dst_.size());
+  const std::int64_t* __restrict d = ghost_pop_dst_.data();
+  const std::int64_t* __restrict s = ghost_pop_src_.data();
+#pragma omp parallel for schedule(static) if (m > 8192)
+  for (std::int64_t p = 0; p < m; ++p) f[d[p]] = f[s[p]];
 }
 
 template <class T>
@@ -350,17 +363,44 @@ void Lattice<T>::refresh_bricks() {
 template <class T>
 void Lattice<T>::build_units() {
   // Runs of fast bricks along x in one brick row become one unit: long rows keep the 38
-  // population streams sequential for count * BX cells instead of one cache line each.
+  // population streams sequential for count * BX cells instead of one cache line each. Runs of
+  // the same x-extent in consecutive brick rows of a layer are joined (up to kMaxUnitBricks
+  // bricks, so that the dynamic schedule still has units to balance): a stream then runs on
+  // through the next x-row, which follows in memory, instead of jumping to the next plane
+  // after BY rows.
+  constexpr int kMaxUnitBricks = 64;
   units_.clear();
   const int na = int(active_.size());
-  for (int a = 0; a < na;) {
+  for (int a = 0; a < na;) {  // pass 1: the maximal fast x-runs
     int e = a + 1;
-    if (brick_fast_[active_[a]])
+    if (brick_fast_[active_[a]]) {
       while (e < na && active_[e] == active_[e - 1] + 1 && active_[e] % nbx_ != 0 &&
              brick_fast_[active_[e]])
         ++e;
-    units_.push_back({a, e - a});
+      run_at_[active_[a]] = e - a;
+    }
     a = e;
+  }
+  for (int a = 0; a < na;) {  // pass 2: join runs across brick rows
+    const int b = active_[a];
+    if (!brick_fast_[b]) {
+      units_.push_back({a, 1, 1});
+      ++a;
+      continue;
+    }
+    const int cnt = run_at_[b] > 0 ? run_at_[b] : -run_at_[b];
+    if (run_at_[b] > 0) {
+      const int by = (b / nbx_) % nby_;
+      int ny = 1;
+      while (by + ny < nby_ && (ny + 1) * cnt <= kMaxUnitBricks &&
+             run_at_[b + ny * nbx_] == cnt) {
+        run_at_[b + ny * nbx_] = -cnt;  // joined: skipped when pass 2 reaches it
+        ++ny;
+      }
+      units_.push_back({a, cnt, ny});
+    }
+    run_at_[b] = 0;  // scratch back to zero for the next build
+    a += cnt;
   }
 }
 

@@ -124,7 +124,8 @@ class Lattice final : public LatticeBase {
   void fill_ghost_populations(T* f);          // lattice.cpp
   void fill_ghost_state();                    // lattice.cpp
   void stream_collide();                      // stream.cpp
-  void collide_run_fast(int b, int nb);       // stream.cpp: nb fast x-neighbour bricks from b
+  // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
+  void collide_run_fast(int b, int nb, int ny);
   // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
   double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
@@ -170,14 +171,22 @@ class Lattice final : public LatticeBase {
   std::vector<int> brick_tgt_;
   int brick_of(std::int64_t c) const;
   std::vector<std::int64_t> ghost_dst_, ghost_src_;
+  // Periodic ghost populations the step reads, as array offsets q n + cell (sorted by q): a
+  // ghost g takes direction q only where g + e_q is a real cell (the pull) or a wall (the
+  // free-slip reflection reads across the wall's axis neighbour); a face ghost needs 5 of 19.
+  std::vector<std::int64_t> ghost_pop_dst_, ghost_pop_src_;
   std::vector<std::uint8_t> brick_active_, brick_fast_;
   // Per brick, bit (j - j0) + BY (k - k0) set when that x-row and every cell its D3Q19 stencil
   // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).
   std::vector<std::uint16_t> brick_rows_;
   std::vector<int> active_;
-  // Work units of the step: {first active index, count}; count > 1 joins active bricks that are
-  // x-neighbours (same brick row) and all fast, collided as rows of count * BX cells.
-  std::vector<std::array<int, 2>> units_;
+  // Work units of the step: {first active index, count, brick rows}. A fast unit is a rectangle
+  // of count x-neighbour bricks by `brick rows` y-neighbours (one brick layer), all fast,
+  // collided as rows of count * BX cells, plane by plane, so that each of the 38 population
+  // streams runs through rows * BY consecutive x-rows before it jumps to the next plane. A
+  // general unit is one brick (count 1, rows 1).
+  std::vector<std::array<int, 3>> units_;
+  std::vector<int> run_at_;  // build_units scratch: per brick, length of the fast x-run it starts
   CollisionParams<T> cp_;
   T gx_, gy_, gz_;
   std::array<Vec3, 6> wall_u_lu_;

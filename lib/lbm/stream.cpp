@@ -25,19 +25,33 @@ void Lattice<T>::stream_collide() {
   double out = 0.0, lim_n = 0.0, lim_e = 0.0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int u = 0; u < nu; ++u) {
-    const int a0 = units_[u][0], cnt = units_[u][1];
-    // Bricks holding velocity targets take the general path; all others keep theirs. A run of
-    // fast bricks is collided in stretches free of targets.
-    for (int a = a0; a < a0 + cnt;) {
-      const int b = active_[a];
-      if (brick_fast_[b] && (brick_tgt_.empty() || brick_tgt_[b] == 0)) {
-        int e = a + 1;
-        while (e < a0 + cnt && (brick_tgt_.empty() || brick_tgt_[active_[e]] == 0)) ++e;
-        collide_run_fast(b, e - a);
-        a = e;
-      } else {
-        out += collide_brick_general(b, lim_n, lim_e);
-        ++a;
+    const int a0 = units_[u][0], cnt = units_[u][1], ny = units_[u][2];
+    const int b0 = active_[a0];
+    if (!brick_fast_[b0]) {
+      out += collide_brick_general(b0, lim_n, lim_e);
+      continue;
+    }
+    bool tgt = false;  // bricks holding velocity targets take the general path
+    if (!brick_tgt_.empty())
+      for (int r = 0; r < ny && !tgt; ++r)
+        for (int x = 0; x < cnt; ++x) tgt |= brick_tgt_[b0 + r * nbx_ + x] != 0;
+    if (!tgt) {
+      collide_run_fast(b0, cnt, ny);
+      continue;
+    }
+    // Row by row, in stretches free of targets.
+    for (int r = 0; r < ny; ++r) {
+      const int br = b0 + r * nbx_;
+      for (int x = 0; x < cnt;) {
+        if (brick_tgt_[br + x] == 0) {
+          int e = x + 1;
+          while (e < cnt && brick_tgt_[br + e] == 0) ++e;
+          collide_run_fast(br + x, e - x, 1);
+          x = e;
+        } else {
+          out += collide_brick_general(br + x, lim_n, lim_e);
+          ++x;
+        }
       }
     }
   }
@@ -47,9 +61,9 @@ void Lattice<T>::stream_collide() {
 }
 
 template <class T>
-void Lattice<T>::collide_run_fast(int b, int nb) {
+void Lattice<T>::collide_run_fast(int b, int nb, int ny) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
-  const int i1 = std::min(i0 + nb * BX, nx_), j1 = std::min(j0 + BY, ny_),
+  const int i1 = std::min(i0 + nb * BX, nx_), j1 = std::min(j0 + ny * BY, ny_),
             k1 = std::min(k0 + BZ, nz_);
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) collide_row_pull(index(i0, j, k), i1 - i0);
