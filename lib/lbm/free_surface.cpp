@@ -68,7 +68,12 @@ void Lattice<T>::free_surface_update() {
           }
     }
   }
-  auto nbr = [&](std::int64_t c, int q) { return canon(c + off_[q]); };
+  // Neighbour c + e_q, periodic ghosts mapped to their source cell (canon costs three integer
+  // divisions: skipped where the lattice has no periodic face).
+  const bool periodic = !ghost_dst_.empty();
+  auto nbr = [&](std::int64_t c, int q) {
+    return periodic ? canon(c + off_[q]) : c + off_[q];
+  };
   // 2a. Mark.
   for (int t = 0; t < nt; ++t)
     for (std::int64_t c : th_fill_[t]) flags_[c] |= kToFluid;
@@ -95,8 +100,9 @@ void Lattice<T>::free_surface_update() {
     double rs = 0, jx = 0, jy = 0, jz = 0;
     int cnt = 0;
     for (int q = 1; q < Q; ++q) {
-      // canon: a periodic ghost holds last step's copy of its source, not these populations
-      const std::int64_t o = canon(m + off_[q]);
+      // The real neighbour: a periodic ghost holds the copy of its source made at the start of
+      // the last step, and its flags lack this update's kNew marks.
+      const std::int64_t o = nbr(m, q);
       const std::uint8_t f = flags_[o];
       const int t = f & kTypeMask;
       if ((t != kLiquid && t != kInterface) || (f & kNew)) continue;
