@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 #include "lbm/kernel.hpp"
 #include "lbm/solver.hpp"
 #include "lbm/units.hpp"
@@ -254,4 +255,50 @@ TEST(Api, VelocityTargetForceIsAppliedAndRecorded) {
   EXPECT_EQ(s.applied_target_force_N(tc).norm(), 0.0);
   EXPECT_NEAR((s.momentum_kg_m_s() - P1).norm(), 0.0, 1e-15);  // no force: momentum kept
   EXPECT_NEAR(s.fluid_mass_kg(), 32.0 * 16.0, 1e-11);          // mass kept (round-off)
+}
+
+// Periodic ghosts carry only the directions a step reads (docs/lbm.md, "Brick-row units and
+// periodic ghosts"): the pull across the periodic face and the free-slip reflection, which
+// reads a ghost's population across a wall's axis neighbour. A flow that does not depend on x
+// in a box periodic in x must stay the same in every x-column: a ghost population left out or
+// stale would make the columns beside the periodic faces differ. Free-slip walls in y, no-slip
+// walls in z; a shear profile in y and z plus a body force along x; nx = 20 puts the faces in
+// a full and in a partial brick. Reference: exact x-invariance; tolerance 1e-12 of the largest
+// speed (round-off of the same per-cell arithmetic).
+TEST(Periodic, XInvariantFlowStaysTheSameInEveryColumn) {
+  log::set_level(log::Level::warn);
+  FluidConfig c;
+  c.dx_m = 1;
+  c.dt_s = 1;
+  c.rho_kg_m3 = 1;
+  c.rheology.name = "newtonian";
+  c.rheology.mu_Pa_s = 0.1 / 3.0;  // tau = 0.6
+  c.u_max_expected_m_s = 0.1;
+  c.precision = "double";
+  c.gravity_m_s2 = Vec3(1e-5, 0, 0);
+  c.hydrostatic_init = false;
+  c.geometry.lo_m = Vec3::Zero();
+  c.geometry.hi_m = Vec3(20, 12, 10);
+  c.geometry.faces = {Face::periodic, Face::periodic, Face::free_slip,
+                      Face::free_slip, Face::wall,    Face::wall};
+  Solver s(c);
+  const auto d = s.dims();
+  for (int k = 0; k < d[2]; ++k)
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i) {
+        const double y = (j + 0.5) / d[1], z = (k + 0.5) / d[2];
+        s.set_equilibrium(s.cell(i, j, k), 1.0,
+                          Vec3(0.02 * std::cos(M_PI * y), 0.01 * std::sin(M_PI * z),
+                               0.01 * std::sin(2 * M_PI * y) * std::sin(M_PI * z)));
+      }
+  for (int n = 0; n < 300; ++n) s.step();
+  double umax = 0, diff = 0;
+  for (int k = 0; k < d[2]; ++k)
+    for (int j = 0; j < d[1]; ++j) {
+      const Vec3 ref = s.velocity_lu(s.cell(7, j, k));
+      umax = std::max(umax, ref.norm());
+      for (int i = 0; i < d[0]; ++i) diff = std::max(diff, (s.velocity_lu(s.cell(i, j, k)) - ref).norm());
+    }
+  EXPECT_GT(umax, 1e-3);  // the flow is not at rest
+  EXPECT_LT(diff, 1e-12 * umax);
 }

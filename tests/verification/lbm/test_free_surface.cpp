@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 
 #include "cases.hpp"
 
@@ -130,11 +129,7 @@ TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
   const double tz = std::sqrt(2 * g / a), th = std::sqrt(g / a);  // T = t tz, tau = t th
   std::vector<double> t, Z, H;
   const int steps = int(3.5 / th) + 1;
-  // Film-limited cell-steps up to the last compared time (tau = 3.0); after tau ~ 3.4 the front
-  // reaches the end wall at x = 5a and splashes up it.
-  std::int64_t lim_window = -1;
   for (int n = 0; n <= steps; ++n) {
-    if (lim_window < 0 && s.time_s() * th > 3.0) lim_window = s.film_limited_cell_steps();
     if (n % 10 == 0) {
       t.push_back(s.time_s());
       Z.push_back(row_fill(s, 0) / a);
@@ -180,12 +175,8 @@ TEST_P(DamBreak, MartinMoyceFrontAndResidualHeight) {
   EXPECT_LT(best, 0.10);
   EXPECT_LT(worst_h, 0.05);
   // The film speed limit (docs/lbm.md) is a guard for sub-cell sheets; it must not shape the
-  // verification result: it never acts while the compared curves are produced. (The splash up
-  // the end wall afterwards may reach it: 3 cell-steps in float with the normal
-  // reconstruction.)
-  std::printf("  film-limited cell-steps: %lld to tau = 3, %lld to the end\n",
-              (long long)lim_window, (long long)s.film_limited_cell_steps());
-  EXPECT_EQ(lim_window, 0);
+  // verification result: here it never acts.
+  EXPECT_EQ(s.film_limited_cell_steps(), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Precision, DamBreak,
