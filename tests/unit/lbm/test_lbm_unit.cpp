@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -299,6 +300,8 @@ TEST(Periodic, XInvariantFlowStaysTheSameInEveryColumn) {
       umax = std::max(umax, ref.norm());
       for (int i = 0; i < d[0]; ++i) diff = std::max(diff, (s.velocity_lu(s.cell(i, j, k)) - ref).norm());
     }
+  std::printf("x-invariance: largest column difference %.3e of the largest speed %.3e\n",
+              diff / umax, umax);
   EXPECT_GT(umax, 1e-3);  // the flow is not at rest
   EXPECT_LT(diff, 1e-12 * umax);
 }
