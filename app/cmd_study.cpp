@@ -189,7 +189,8 @@ void execute(const StudyArgs& a) {
     const auto& R = q.richardson;
     std::printf("  %-26s finest %-12.6g", q.key.c_str(), q.value.empty() ? NAN : q.value.back());
     if (!q.sem.empty() && std::isfinite(q.sem.back())) std::printf(" (standard error %.3g)", q.sem.back());
-    if (R.valid) std::printf(" Richardson %-12.6g order %.3g", R.estimate, R.order);
+    if (R.valid && std::isfinite(R.order)) std::printf(" Richardson %-12.6g order %.3g", R.estimate, R.order);
+    else if (R.valid) std::printf(" (%s)", R.note.c_str());  // no order to print
     else std::printf(" no Richardson estimate (%s)", R.note.c_str());
     std::printf("\n");
   }
