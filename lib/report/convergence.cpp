@@ -125,7 +125,9 @@ void analyse_study(ConvergenceStudy& s) {
         const double e = std::hypot(q.sem[u], q.sem[w]);
         return !std::isfinite(e) || std::abs(q.value[u] - q.value[w]) > 2.0 * e;
       };
-      if (q.richardson.valid && (!resolved(a, b) || !resolved(b, c))) {
+      // (Rungs that agree to round-off, e.g. the zero rim energy of a rigid barrier, keep their
+      // note: there is no difference to resolve.)
+      if (q.richardson.valid && std::isfinite(q.richardson.order) && (!resolved(a, b) || !resolved(b, c))) {
         q.richardson.valid = false;
         q.richardson.note = "a difference between rungs is within twice its seed standard error: not resolved";
       }

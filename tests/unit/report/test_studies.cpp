@@ -122,6 +122,19 @@ TEST(ConvergenceStudy, SeedScatterDecidesWhetherDifferencesAreResolved) {
   EXPECT_NEAR(se, std::sqrt(14.0 / 3.0) / 2.0, 1e-14);
 }
 
+// Seed means that agree on every rung with zero spread (the rim energy of a rigid barrier: 0 on
+// every member) are reported as agreeing, not as "not resolved".
+TEST(ConvergenceStudy, IdenticalSeedMeansAgree) {
+  report::ConvergenceStudy s;
+  s.rungs = {rung(1, 1, {{"rim_energy_peak_J", 0}}), rung(0.5, 8, {{"rim_energy_peak_J", 0}}),
+             rung(0.25, 64, {{"rim_energy_peak_J", 0}})};
+  for (auto& r : s.rungs) r.members = 3, r.sem.set("rim_energy_peak_J", 0.0, "J");
+  report::analyse_study(s);
+  ASSERT_EQ(s.quantities.size(), 1u);
+  EXPECT_TRUE(s.quantities[0].richardson.valid);
+  EXPECT_NE(s.quantities[0].richardson.note.find("agree"), std::string::npos) << s.quantities[0].richardson.note;
+}
+
 // A failed rung counts for nothing: with two finished rungs there is no Richardson estimate.
 TEST(ConvergenceStudy, FailedRungIsLeftOut) {
   report::ConvergenceStudy s;
