@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../../verification/lbm/cases.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "lbm/kernel.hpp"
@@ -268,16 +269,8 @@ TEST(Api, VelocityTargetForceIsAppliedAndRecorded) {
 // speed (round-off of the same per-cell arithmetic).
 TEST(Periodic, XInvariantFlowStaysTheSameInEveryColumn) {
   log::set_level(log::Level::warn);
-  FluidConfig c;
-  c.dx_m = 1;
-  c.dt_s = 1;
-  c.rho_kg_m3 = 1;
-  c.rheology.name = "newtonian";
-  c.rheology.mu_Pa_s = 0.1 / 3.0;  // tau = 0.6
-  c.u_max_expected_m_s = 0.1;
-  c.precision = "double";
+  FluidConfig c = lbmtest::lattice_config(0.6, "trt", 3.0 / 16.0, "double");
   c.gravity_m_s2 = Vec3(1e-5, 0, 0);
-  c.hydrostatic_init = false;
   c.geometry.lo_m = Vec3::Zero();
   c.geometry.hi_m = Vec3(20, 12, 10);
   c.geometry.faces = {Face::periodic, Face::periodic, Face::free_slip,
