@@ -193,7 +193,7 @@ void Lattice<T>::free_surface_update() {
   }
   // The flags are final here: periodic ghosts take them now, since the classification and the
   // interior rows below read the neighbours' flags (phi and the classes follow at the end).
-  for (std::size_t p = 0; p < ghost_dst_.size(); ++p) flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
+  fill_ghost_flags();
   // Bricks touched by new interface cells become active; fill levels of the next step.
   for (std::int64_t m : new_iface_) {
     int ii, jj, kk;

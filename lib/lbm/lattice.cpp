@@ -321,13 +321,17 @@ void Lattice<T>::fill_ghost_populations(T* f) {
 }
 
 template <class T>
+void Lattice<T>::fill_ghost_flags() {
+  for (std::size_t p = 0; p < ghost_dst_.size(); ++p) flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
+}
+
+template <class T>
 void Lattice<T>::fill_ghost_state() {
+  fill_ghost_flags();
+  if (!free_surface_) return;
   for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
-    flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
-    if (free_surface_) {
-      phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
-      nbcls_[ghost_dst_[p]] = nbcls_[ghost_src_[p]];
-    }
+    phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
+    nbcls_[ghost_dst_[p]] = nbcls_[ghost_src_[p]];
   }
 }
 

@@ -122,7 +122,8 @@ class Lattice final : public LatticeBase {
   void build_units();  // units_ from active_ and brick_fast_ (lattice.cpp)
   // step parts
   void fill_ghost_populations(T* f);          // lattice.cpp
-  void fill_ghost_state();                    // lattice.cpp
+  void fill_ghost_flags();                    // lattice.cpp: periodic ghosts take their source's flag
+  void fill_ghost_state();                    // lattice.cpp: flags, and fill and class (free surface)
   void stream_collide();                      // stream.cpp
   // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
   void collide_run_fast(int b, int nb, int ny);
