@@ -1,6 +1,7 @@
 add_library(bd_lbm
   units.cpp
   lattice.cpp
+  bricks.cpp
   fields.cpp
   stream.cpp
   free_surface.cpp

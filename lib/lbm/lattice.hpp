@@ -118,8 +118,8 @@ class Lattice final : public LatticeBase {
   void build_flags(const FluidConfig& cfg, const Converter& conv);
   void init_fluid(const FluidConfig& cfg, const Converter& conv);
   void build_ghost_pairs();
-  void refresh_bricks();
-  void build_units();  // units_ from active_ and brick_fast_ (lattice.cpp)
+  void refresh_bricks();  // bricks.cpp
+  void build_units();  // units_ from active_ and brick_fast_ (bricks.cpp)
   // step parts
   void fill_ghost_populations(T* f);          // lattice.cpp
   void fill_ghost_flags();                    // lattice.cpp: periodic ghosts take their source's flag
@@ -130,8 +130,8 @@ class Lattice final : public LatticeBase {
   // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
   double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
-  std::uint16_t interior_rows(int b) const;   // lattice.cpp: rows of b whose stencil is liquid
-  void refresh_interior_rows();               // lattice.cpp: brick_rows_ of the active bricks
+  std::uint16_t interior_rows(int b) const;   // bricks.cpp: rows of b whose stencil is liquid
+  void refresh_interior_rows();               // bricks.cpp: brick_rows_ of the active bricks
   void free_surface_update();                 // free_surface.cpp
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
   void coords(std::int64_t c, int& i, int& j, int& k) const;

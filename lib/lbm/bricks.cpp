@@ -1,0 +1,125 @@
+// Brick bookkeeping of the lattice (lattice.hpp): which bricks are active (hold liquid or
+// interface cells) and fast (brick and halo all liquid), the work units of the step, and the
+// interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
+#include <algorithm>
+
+#include "lbm/lattice.hpp"
+
+namespace bd::lbm {
+
+template <class T>
+void Lattice<T>::refresh_bricks() {
+  const int nb = nbx_ * nby_ * nbz_;
+  brick_active_.assign(nb, 0);
+  brick_fast_.assign(nb, 0);
+#pragma omp parallel for schedule(dynamic, 4) if (nb >= 256)
+  for (int b = 0; b < nb; ++b) {
+    const int bi = b % nbx_, bj = (b / nbx_) % nby_, bk = b / (nbx_ * nby_);
+    const int i0 = bi * BX, j0 = bj * BY, k0 = bk * BZ;
+    const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
+    bool any = false, all = true;
+    for (int k = k0 - 1; k <= k1; ++k)
+      for (int j = j0 - 1; j <= j1; ++j)
+        for (int i = i0 - 1; i <= i1; ++i) {
+          const std::uint8_t f = flags_[index(i, j, k)];
+          const bool inner = i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
+          if (inner && fluidish(f)) any = true;
+          if (f != kLiquid) all = false;
+        }
+    brick_active_[b] = any;
+    brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
+  }
+  active_.clear();
+  for (int b = 0; b < nb; ++b)
+    if (brick_active_[b]) active_.push_back(b);
+  build_units();
+  refresh_interior_rows();
+}
+
+template <class T>
+void Lattice<T>::build_units() {
+  // Runs of fast bricks along x in one brick row become one unit: long rows keep the 38
+  // population streams sequential for count * BX cells instead of one cache line each. Runs of
+  // the same x-extent in consecutive brick rows of a layer are joined (up to kMaxUnitBricks
+  // bricks, so that the dynamic schedule still has units to balance): a stream then runs on
+  // through the next x-row, which follows in memory, instead of jumping to the next plane
+  // after BY rows.
+  constexpr int kMaxUnitBricks = 64;
+  units_.clear();
+  const int na = int(active_.size());
+  for (int a = 0; a < na;) {  // pass 1: the maximal fast x-runs
+    int e = a + 1;
+    if (brick_fast_[active_[a]]) {
+      while (e < na && active_[e] == active_[e - 1] + 1 && active_[e] % nbx_ != 0 &&
+             brick_fast_[active_[e]])
+        ++e;
+      run_at_[active_[a]] = e - a;
+    }
+    a = e;
+  }
+  for (int a = 0; a < na;) {  // pass 2: join runs across brick rows
+    const int b = active_[a];
+    if (!brick_fast_[b]) {
+      units_.push_back({a, 1, 1});
+      ++a;
+      continue;
+    }
+    const int cnt = run_at_[b] > 0 ? run_at_[b] : -run_at_[b];
+    if (run_at_[b] > 0) {
+      const int by = (b / nbx_) % nby_;
+      int ny = 1;
+      while (by + ny < nby_ && (ny + 1) * cnt <= kMaxUnitBricks &&
+             run_at_[b + ny * nbx_] == cnt) {
+        run_at_[b + ny * nbx_] = -cnt;  // joined: skipped when pass 2 reaches it
+        ++ny;
+      }
+      units_.push_back({a, cnt, ny});
+    }
+    run_at_[b] = 0;  // scratch back to zero for the next build
+    a += cnt;
+  }
+}
+
+template <class T>
+std::uint16_t Lattice<T>::interior_rows(int b) const {
+  static_assert(BY * BZ <= 16, "row mask is 16 bits");
+  const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
+  const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
+  // all_liquid[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid throughout.
+  bool all_liquid[BZ + 2][BY + 2];
+  for (int k = k0 - 1; k <= k1; ++k)
+    for (int j = j0 - 1; j <= j1; ++j) {
+      const std::uint8_t* f = flags_.data() + index(i0 - 1, j, k);
+      bool all = true;
+      for (int i = 0; i <= i1 - i0 + 1; ++i) all &= f[i] == kLiquid;
+      all_liquid[k - k0 + 1][j - j0 + 1] = all;
+    }
+  std::uint16_t m = 0;
+  for (int k = k0; k < k1; ++k)
+    for (int j = j0; j < j1; ++j) {
+      bool ok = true;
+      for (int dk = 0; dk < 3; ++dk)
+        for (int dj = 0; dj < 3; ++dj) ok &= all_liquid[k - k0 + dk][j - j0 + dj];
+      if (ok) m |= std::uint16_t(1u << ((j - j0) + BY * (k - k0)));
+    }
+  return m;
+}
+
+template <class T>
+void Lattice<T>::refresh_interior_rows() {
+  brick_rows_.resize(std::size_t(nbx_) * nby_ * nbz_);
+  const int na = int(active_.size());
+#pragma omp parallel for schedule(dynamic, 8) if (na >= 64)
+  for (int a = 0; a < na; ++a) brick_rows_[active_[a]] = interior_rows(active_[a]);
+}
+
+#define BD_LBM_BRICKS(T)                                   \
+  template void Lattice<T>::refresh_bricks();              \
+  template void Lattice<T>::build_units();                 \
+  template std::uint16_t Lattice<T>::interior_rows(int) const; \
+  template void Lattice<T>::refresh_interior_rows();
+BD_LBM_BRICKS(float)
+BD_LBM_BRICKS(double)
+#undef BD_LBM_BRICKS
+
+}  // namespace bd::lbm
