@@ -241,7 +241,7 @@ void Lattice<T>::free_surface_update() {
   for (int b = 0; b < nb; ++b)
     if (brick_active_[b]) active_.push_back(b);
   build_units();
-  fill_ghost_state();
+  fill_ghost_surface();  // the flags went across after the conversions
 }
 
 template void Lattice<float>::free_surface_update();

@@ -327,13 +327,18 @@ void Lattice<T>::fill_ghost_flags() {
 }
 
 template <class T>
-void Lattice<T>::fill_ghost_state() {
-  fill_ghost_flags();
+void Lattice<T>::fill_ghost_surface() {
   if (!free_surface_) return;
   for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
     phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
     nbcls_[ghost_dst_[p]] = nbcls_[ghost_src_[p]];
   }
+}
+
+template <class T>
+void Lattice<T>::fill_ghost_state() {
+  fill_ghost_flags();
+  fill_ghost_surface();
 }
 
 template <class T>

@@ -123,7 +123,8 @@ class Lattice final : public LatticeBase {
   // step parts
   void fill_ghost_populations(T* f);          // lattice.cpp
   void fill_ghost_flags();                    // lattice.cpp: periodic ghosts take their source's flag
-  void fill_ghost_state();                    // lattice.cpp: flags, and fill and class (free surface)
+  void fill_ghost_surface();                  // lattice.cpp: fill and class (free surface)
+  void fill_ghost_state();                    // lattice.cpp: both
   void stream_collide();                      // stream.cpp
   // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
   void collide_run_fast(int b, int nb, int ny);
