@@ -24,12 +24,12 @@ void add_bench_lbm(CLI::App& bench) {
       for (std::size_t i = 0; i < r.cases.size(); ++i) {
         const auto& c = r.cases[i];
         std::printf(
-            "%s{\"name\": \"%s\", \"precision\": \"%s\", \"nx\": %d, \"ny\": %d, \"nz\": %d, "
+            "%s{\"name\": \"%s\", \"precision\": \"%s\", \"streaming\": \"%s\", \"nx\": %d, \"ny\": %d, \"nz\": %d, "
             "\"cells_per_step\": %lld, \"threads\": %d, \"steps\": %d, \"repeats\": %d, "
             "\"mlups_median\": %.3f, \"mlups_min\": %.3f, \"mlups_max\": %.3f, "
             "\"bytes_per_cell\": %.1f, \"bytes_per_update\": %.1f, \"bound_mlups\": %.2f, "
             "\"fraction_of_bound\": %.4f}",
-            i ? ", " : "", c.name.c_str(), c.precision.c_str(), c.nx, c.ny, c.nz,
+            i ? ", " : "", c.name.c_str(), c.precision.c_str(), c.streaming.c_str(), c.nx, c.ny, c.nz,
             c.cells_updated_per_step, c.threads, c.steps, c.repeats, c.mlups_median, c.mlups_min,
             c.mlups_max, c.bytes_per_cell, c.bytes_per_update, c.bound_mlups, c.fraction_of_bound);
       }
@@ -37,17 +37,17 @@ void add_bench_lbm(CLI::App& bench) {
       return;
     }
     std::printf("memory bandwidth (triad, %d threads): %.1f GB/s\n", r.threads, r.triad_GB_s);
-    std::printf("%-32s %-7s %-14s %10s %7s %9s %9s %8s %8s\n", "case", "prec", "size",
-                "cells/step", "threads", "MLUPS", "bound", "frac", "B/cell");
+    std::printf("%-32s %-7s %-10s %-14s %10s %7s %9s %9s %8s %8s\n", "case", "prec", "streaming",
+                "size", "cells/step", "threads", "MLUPS", "bound", "frac", "B/cell");
     for (const auto& c : r.cases) {
       char size[64];
       std::snprintf(size, sizeof size, "%dx%dx%d", c.nx, c.ny, c.nz);
-      std::printf("%-32s %-7s %-14s %10lld %7d %9.1f %9.1f %7.0f%% %8.0f\n", c.name.c_str(),
-                  c.precision.c_str(), size, c.cells_updated_per_step, c.threads, c.mlups_median,
+      std::printf("%-32s %-7s %-10s %-14s %10lld %7d %9.1f %9.1f %7.0f%% %8.0f\n", c.name.c_str(),
+                  c.precision.c_str(), c.streaming.c_str(), size, c.cells_updated_per_step, c.threads, c.mlups_median,
                   c.bound_mlups, 100.0 * c.fraction_of_bound, c.bytes_per_cell);
     }
     std::printf("MLUPS: median of %d repeats (timings on a shared machine are noisy); bound = "
-                "triad bandwidth / bytes moved per update (two population arrays, pull).\n",
+                "triad bandwidth / (19 populations read + 19 written per update), either streaming scheme.\n",
                 r.cases.empty() ? 0 : r.cases[0].repeats);
   });
 }

@@ -48,15 +48,20 @@ BenchResult time_solver(Solver& s, const std::string& name, const std::string& p
   r.mlups_median = median(ml);
   r.mlups_min = *std::min_element(ml.begin(), ml.end());
   r.mlups_max = *std::max_element(ml.begin(), ml.end());
+  r.streaming = s.streaming();
   r.bytes_per_cell = s.bytes_per_cell();
+  // 19 populations read and 19 written per update in either scheme; with two arrays a plain
+  // store also reads the line it overwrites (write-allocate), which this bound leaves out, as
+  // the triad's count leaves out its own (docs/lbm.md "In-place streaming").
   r.bytes_per_update = 2.0 * 19 * (prec == "double" ? 8 : 4);
   r.bound_mlups = triad * 1e9 / r.bytes_per_update / 1e6;
   r.fraction_of_bound = r.mlups_median / r.bound_mlups;
   return r;
 }
 
-FluidConfig periodic_box(int n, const std::string& prec) {
+FluidConfig periodic_box(int n, const std::string& prec, const std::string& streaming = "auto") {
   FluidConfig c;
+  c.streaming = streaming;
   c.dx_m = 1.0;
   c.dt_s = 1.0;
   c.rho_kg_m3 = 1.0;
@@ -132,6 +137,11 @@ BenchReport run_bench(const BenchOptions& opt) {
     Solver s(dam_break());
     rep.cases.push_back(time_solver(s, "free_surface_bingham_dam_break", "float", opt.steps * 4,
                                     opt.repeats, true, rep.triad_GB_s));
+  }
+  {
+    Solver s(periodic_box(opt.box_n, "float", "two_array"));
+    rep.cases.push_back(time_solver(s, "periodic_box", "float", opt.steps, opt.repeats, false,
+                                    rep.triad_GB_s));
   }
   log::set_level(lvl);
   return rep;

@@ -10,6 +10,7 @@ namespace bd::lbm {
 struct BenchResult {
   std::string name;           ///< "periodic_box" or "free_surface_bingham_dam_break"
   std::string precision;      ///< "float" or "double"
+  std::string streaming;      ///< "aa" (in place, one array) or "two_array" (Solver::streaming)
   int nx = 0, ny = 0, nz = 0; ///< lattice size (cells)
   long long cells_updated_per_step = 0;  ///< cells counted for MLUPS (fluid + interface)
   int threads = 0;
@@ -18,7 +19,7 @@ struct BenchResult {
   double mlups_median = 0;    ///< million cell updates per second, median of the repeats
   double mlups_min = 0, mlups_max = 0;
   double bytes_per_cell = 0;  ///< memory per stored cell (B)
-  double bytes_per_update = 0;  ///< populations read + written per cell update (B)
+  double bytes_per_update = 0;  ///< populations read + written per cell update (B), either scheme
   double bound_mlups = 0;     ///< triad bandwidth / bytes_per_update
   double fraction_of_bound = 0;
 };
@@ -38,8 +39,9 @@ struct BenchOptions {
 
 /// STREAM-like triad over arrays much larger than the caches; returns GB/s (median of repeats).
 double measure_triad_GB_s(int repeats);
-/// Runs the triad, the periodic box (float, optionally double) and the free-surface Bingham
-/// dam break (float) with the current OpenMP thread count.
+/// Runs the triad, the periodic box (float, optionally double; in-place streaming), the
+/// free-surface Bingham dam break (float; two arrays) and the float box again with two arrays
+/// (the same lattice in both schemes) with the current OpenMP thread count.
 BenchReport run_bench(const BenchOptions& opt);
 
 }  // namespace bd::lbm

@@ -98,6 +98,11 @@ struct FluidConfig {
   /// 0: off. Every cell-step it acts on is counted (Solver::film_limited_cell_steps).
   double film_u_lattice_limit = -1.0;
   std::string precision = "float";  ///< "float" (shifted by rest weights) or "double"
+  /// Population streaming: "auto" (in-place AA streaming with one population array where every
+  /// boundary rule of the scene is local: no free surface, no free-slip or open cells; two
+  /// arrays otherwise), "two_array" (always two arrays), "aa" (in place; an error where the
+  /// scene does not allow it). Both give the same numbers (docs/lbm.md "In-place streaming").
+  std::string streaming = "auto";
   bool free_surface = false;        ///< mass-tracking free surface (Koerner et al. 2005)
   /// Fill-level band for cell conversion: filled at m > (1+k) rho, emptied at m < -k rho.
   double conversion_tolerance = 1e-3;

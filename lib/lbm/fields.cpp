@@ -84,7 +84,7 @@ Vec3 Lattice<T>::applied_target_force_lu(std::int64_t c) const {
 
 template <class T>
 void Lattice<T>::set_equilibrium_lu(std::int64_t c, double rho, const Vec3& u) {
-  for (int q = 0; q < Q; ++q) src_[q * n_ + c] = T(feq_shifted<double>(q, rho, u.x(), u.y(), u.z()));
+  for (int q = 0; q < Q; ++q) src_[post(c, q)] = T(feq_shifted<double>(q, rho, u.x(), u.y(), u.z()));
   if (free_surface_ && (flags_[c] == kInterface || flags_[c] == kLiquid))
     mass_[c] = double(phi_[c]) * rho;
 }

@@ -89,10 +89,6 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
             ", gravity ", g_lu.transpose(), " lattice, free surface ",
             free_surface_ ? "on" : "off");
 
-  fa_.assign(std::size_t(Q) * n_, T(0));
-  fb_.assign(std::size_t(Q) * n_, T(0));
-  src_ = fa_.data();
-  dst_ = fb_.data();
   flags_.assign(n_, kGas);
   if (free_surface_) {
     mass_.assign(n_, 0.0);
@@ -115,6 +111,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   units_.reserve(std::size_t(nbx_) * nby_ * nbz_);
   run_at_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
   build_flags(cfg, conv);
+  choose_streaming(cfg);
   build_ghost_pairs();
   init_fluid(cfg, conv);
   fill_ghost_state();
@@ -196,6 +193,32 @@ void Lattice<T>::build_flags(const FluidConfig& cfg, const Converter& conv) {
 }
 
 template <class T>
+void Lattice<T>::choose_streaming(const FluidConfig& cfg) {
+  const std::string& m = cfg.streaming;
+  if (m != "auto" && m != "two_array" && m != "aa")
+    throw InputError({{"", "fluid.streaming", m, "one of auto, two_array, aa"}});
+  // AA streaming needs every boundary rule to read only the cell's own locations or a solid
+  // cell's (docs/lbm.md "In-place streaming"): the free surface's mass exchange, the open
+  // face's zero gradient and the free-slip reflection read a fluid neighbour's.
+  const char* why = free_surface_ ? "the free surface"
+                    : std::any_of(flags_.begin(), flags_.end(),
+                                  [](std::uint8_t f) { return f == kSlip || f == kOpen; })
+                        ? "free-slip or open boundary cells"
+                        : nullptr;
+  if (m == "aa" && why)
+    throw InputError({{"", "fluid.streaming", m,
+                       log::cat("\"two_array\" or \"auto\": in-place streaming does not take ",
+                                why)}});
+  aa_ = m != "two_array" && !why;
+  fa_.assign(std::size_t(Q) * n_, T(0));
+  if (!aa_) fb_.assign(std::size_t(Q) * n_, T(0));
+  src_ = fa_.data();
+  dst_ = aa_ ? fa_.data() : fb_.data();
+  log::info("lbm: streaming ", aa_ ? "in place (AA, one population array)" : "two arrays (pull)",
+            aa_ || m == "two_array" ? "" : log::cat(": ", why));
+}
+
+template <class T>
 void Lattice<T>::build_ghost_pairs() {
   ghost_dst_.clear();
   ghost_src_.clear();
@@ -210,8 +233,10 @@ void Lattice<T>::build_ghost_pairs() {
           ghost_src_.push_back(s);
         }
       }
-  ghost_pop_dst_.clear();
-  ghost_pop_src_.clear();
+  for (int par = 0; par < 2; ++par) {
+    ghost_pop_dst_[par].clear();
+    ghost_pop_src_[par].clear();
+  }
   for (int q = 0; q < Q; ++q)
     for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
       int i, j, k;
@@ -221,8 +246,20 @@ void Lattice<T>::build_ghost_pairs() {
       const bool real = a >= 0 && a < nx_ && b >= 0 && b < ny_ && c >= 0 && c < nz_;
       const int t = flags_[canon(index(a, b, c))] & kTypeMask;
       if (!real && t != kSolid && t != kSlip && t < kMoving0) continue;
-      ghost_pop_dst_.push_back(q * n_ + ghost_dst_[p]);
-      ghost_pop_src_.push_back(q * n_ + ghost_src_[p]);
+      if (!aa_) {
+        ghost_pop_dst_[0].push_back(q * n_ + ghost_dst_[p]);
+        ghost_pop_src_[0].push_back(q * n_ + ghost_src_[p]);
+        continue;
+      }
+      // AA: only pulls by real cells (the scene has no free-slip cells). Before an even step the
+      // copy moves f*_q that an edge cell pushed into the ghost layer over to the real cell
+      // across the periodic face; before an odd step it fills the ghost's slot the edge cell
+      // pulls from.
+      if (!real) continue;
+      for (int par = 0; par < 2; ++par) {
+        ghost_pop_dst_[par].push_back(loc(ghost_dst_[p], q, par == 1));
+        ghost_pop_src_[par].push_back(loc(ghost_src_[p], q, par == 1));
+      }
     }
 }
 
@@ -271,7 +308,7 @@ void Lattice<T>::init_fluid(const FluidConfig& cfg, const Converter& conv) {
         // start only; otherwise the plain equilibrium at j = 0.
         const Vec3 u0 = cfg.hydrostatic_init ? Vec3(0.5 * g_lu) : Vec3::Zero();
         for (int q = 0; q < Q; ++q)
-          src_[q * n_ + c] = T(feq_shifted<double>(q, rho, u0.x(), u0.y(), u0.z()));
+          src_[post(c, q)] = T(feq_shifted<double>(q, rho, u0.x(), u0.y(), u0.z()));
         if (free_surface_) {
           mass_[c] = rho;
           phi_[c] = T(1);
@@ -314,9 +351,10 @@ std::uint8_t Lattice<T>::classify(std::int64_t c) const {
 
 template <class T>
 void Lattice<T>::fill_ghost_populations(T* f) {
-  const std::int64_t m = std::int64_t(ghost_pop_dst_.size());
-  const std::int64_t* __restrict d = ghost_pop_dst_.data();
-  const std::int64_t* __restrict s = ghost_pop_src_.data();
+  const int par = aa_ && odd_;
+  const std::int64_t m = std::int64_t(ghost_pop_dst_[par].size());
+  const std::int64_t* __restrict d = ghost_pop_dst_[par].data();
+  const std::int64_t* __restrict s = ghost_pop_src_[par].data();
 #pragma omp parallel for schedule(static) if (m > 8192)
   for (std::int64_t p = 0; p < m; ++p) f[d[p]] = f[s[p]];
 }
@@ -344,7 +382,7 @@ void Lattice<T>::fill_ghost_state() {
 template <class T>
 double Lattice<T>::rho_of(const T* f, std::int64_t c) const {
   double s = 1.0;
-  for (int q = 0; q < Q; ++q) s += double(f[q * n_ + c]);
+  for (int q = 0; q < Q; ++q) s += double(f[post(c, q)]);
   return s;
 }
 
@@ -358,7 +396,7 @@ Vec3 Lattice<T>::u_lu(std::int64_t c) const {
   if (!fluidish(flags_[c])) return Vec3::Zero();
   const double rho = rho_of(src_, c);
   Vec3 j = Vec3::Zero();
-  for (int q = 0; q < Q; ++q) j += double(src_[q * n_ + c]) * Vec3(ex[q], ey[q], ez[q]);
+  for (int q = 0; q < Q; ++q) j += double(src_[post(c, q)]) * Vec3(ex[q], ey[q], ez[q]);
   Vec3 F = rho * Vec3(gx_, gy_, gz_);
   if (!force_.empty()) F += Vec3(force_[3 * c], force_[3 * c + 1], force_[3 * c + 2]);
   F += applied_target_force_lu(c);
@@ -387,7 +425,7 @@ void Lattice<T>::sample_lu(std::int64_t c, double& rho, Vec3& u, double& fill) c
   // Same arithmetic as rho_of, u_lu and fill, with the populations read once.
   double r = 1.0, jx = 0.0, jy = 0.0, jz = 0.0;
   for (int q = 0; q < Q; ++q) {
-    const double v = double(src_[q * n_ + c]);
+    const double v = double(src_[post(c, q)]);
     r += v;
     jx += ex[q] * v;
     jy += ey[q] * v;
@@ -454,7 +492,7 @@ int Lattice<T>::count_gas_liquid_contacts() const {
 
 template <class T>
 double Lattice<T>::bytes_per_cell() const {
-  double b = 2.0 * Q * sizeof(T) + 1.0;  // two population copies + flags
+  double b = (aa_ ? 1.0 : 2.0) * Q * sizeof(T) + 1.0;  // population copies + flags
   if (!mass_.empty()) b += sizeof(double) + 2 * sizeof(T) + 1;  // mass, fill, density, class
   if (!tau_state_.empty()) b += sizeof(T);
   if (!force_.empty()) b += 3 * sizeof(T);
@@ -471,7 +509,7 @@ Vec3 Lattice<T>::momentum_lu() const {
       for (int i = 0; i < nx_; ++i) {
         const std::int64_t c = index(i, j, k);
         if (!fluidish(flags_[c])) continue;
-        for (int q = 0; q < Q; ++q) P += double(src_[q * n_ + c]) * Vec3(ex[q], ey[q], ez[q]);
+        for (int q = 0; q < Q; ++q) P += double(src_[post(c, q)]) * Vec3(ex[q], ey[q], ez[q]);
       }
   return P;
 }
@@ -522,7 +560,10 @@ void Lattice<T>::step() {
   tgt_applied_ = tgt_cells_;
   stream_collide();
   if (free_surface_) free_surface_update();
-  std::swap(src_, dst_);
+  if (aa_)
+    odd_ = !odd_;
+  else
+    std::swap(src_, dst_);
 }
 
 std::unique_ptr<LatticeBase> make_lattice(const FluidConfig& cfg, const Converter& conv) {

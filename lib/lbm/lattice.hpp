@@ -55,6 +55,8 @@ class LatticeBase {
   virtual std::int64_t n_interface_cells() const = 0;
   virtual std::int64_t n_active_bricks() const = 0;
   virtual double bytes_per_cell() const = 0;
+  /// True with in-place AA streaming (one population array), false with two arrays.
+  virtual bool in_place_streaming() const = 0;
   virtual void enable_external_force() = 0;
   virtual void set_force_lu(std::int64_t c, const Vec3& F) = 0;
   virtual void clear_forces() = 0;
@@ -99,6 +101,7 @@ class Lattice final : public LatticeBase {
   std::int64_t n_interface_cells() const override;
   std::int64_t n_active_bricks() const override { return std::int64_t(active_.size()); }
   double bytes_per_cell() const override;
+  bool in_place_streaming() const override { return aa_; }
   void enable_external_force() override;
   void set_force_lu(std::int64_t c, const Vec3& F) override;
   void clear_forces() override;
@@ -117,6 +120,7 @@ class Lattice final : public LatticeBase {
   // set-up (lattice.cpp)
   void build_flags(const FluidConfig& cfg, const Converter& conv);
   void init_fluid(const FluidConfig& cfg, const Converter& conv);
+  void choose_streaming(const FluidConfig& cfg);  // aa_, the population arrays
   void build_ghost_pairs();
   void refresh_bricks();  // bricks.cpp
   void build_units();  // units_ from active_ and brick_fast_ (bricks.cpp)
@@ -137,6 +141,16 @@ class Lattice final : public LatticeBase {
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
   void coords(std::int64_t c, int& i, int& j, int& k) const;
   double rho_of(const T* f, std::int64_t c) const;
+  // Where the population f*_q(c) of the last collision lies (the state between steps; during a
+  // step, where the step reads it). Two arrays: q n + c of src_. In-place AA streaming (one
+  // array; Bailey et al. 2009): an even step reads a cell's 19 populations from its own slots
+  // and writes f*_q to its own slot opp(q); an odd step reads f_q(x) = f*_q(x - e_q) from slot
+  // opp(q) of x - e_q and writes f*_q(x) to slot q of x + e_q. odd_next: the next step is odd.
+  std::int64_t loc(std::int64_t c, int q, bool odd_next) const {
+    if (!aa_) return q * n_ + c;
+    return odd_next ? std::int64_t(d3q19::opp(q)) * n_ + c : q * n_ + c + off_[q];
+  }
+  std::int64_t post(std::int64_t c, int q) const { return loc(c, q, odd_); }
   bool fluidish(std::uint8_t fl) const {
     const int t = fl & kTypeMask;
     return t == kLiquid || t == kInterface;
@@ -147,9 +161,11 @@ class Lattice final : public LatticeBase {
   int nbx_, nby_, nbz_;
   std::int64_t off_[d3q19::Q];  // index offset of e_i
   int dir_of_[27];              // direction index of (ex+1) + 3 (ey+1) + 9 (ez+1)
-  std::vector<T> fa_, fb_;      // populations, shifted by w_i
-  T* src_ = nullptr;
+  std::vector<T> fa_, fb_;      // populations, shifted by w_i (fb_ empty with AA streaming)
+  T* src_ = nullptr;            // AA streaming: src_ == dst_ == fa_
   T* dst_ = nullptr;
+  bool aa_ = false;             // in-place AA streaming (FluidConfig::streaming)
+  bool odd_ = false;            // AA: the next step is an odd one
   std::vector<std::uint8_t> flags_;
   std::vector<double> mass_;   // interface mass (free surface)
   std::vector<T> phi_;         // fill level of the previous step (free surface)
@@ -176,7 +192,8 @@ class Lattice final : public LatticeBase {
   // Periodic ghost populations the step reads, as array offsets q n + cell (sorted by q): a
   // ghost g takes direction q only where g + e_q is a real cell (the pull) or a wall (the
   // free-slip reflection reads across the wall's axis neighbour); a face ghost needs 5 of 19.
-  std::vector<std::int64_t> ghost_pop_dst_, ghost_pop_src_;
+  // [0]: two arrays, or AA before an even step; [1]: AA before an odd step
+  std::vector<std::int64_t> ghost_pop_dst_[2], ghost_pop_src_[2];
   std::vector<std::uint8_t> brick_active_, brick_fast_;
   // Per brick, bit (j - j0) + BY (k - k0) set when that x-row and every cell its D3Q19 stencil
   // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).

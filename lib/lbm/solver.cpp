@@ -108,6 +108,7 @@ std::int64_t Solver::n_fluid_cells() const { return lat_->n_fluid_cells(); }
 std::int64_t Solver::n_interface_cells() const { return lat_->n_interface_cells(); }
 std::int64_t Solver::n_active_bricks() const { return lat_->n_active_bricks(); }
 double Solver::bytes_per_cell() const { return lat_->bytes_per_cell(); }
+std::string Solver::streaming() const { return lat_->in_place_streaming() ? "aa" : "two_array"; }
 int Solver::count_gas_liquid_contacts() const { return lat_->count_gas_liquid_contacts(); }
 
 }  // namespace bd::lbm

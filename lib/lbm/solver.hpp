@@ -115,6 +115,8 @@ class Solver {
   std::int64_t n_active_bricks() const;
   /// Memory per stored cell (bytes), all fields.
   double bytes_per_cell() const;
+  /// "aa" (in place, one population array) or "two_array" (FluidConfig::streaming).
+  std::string streaming() const;
   /// Number of liquid-cell / gas-cell neighbour pairs (must be 0: interface separates them).
   int count_gas_liquid_contacts() const;
 

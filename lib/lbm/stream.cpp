@@ -74,8 +74,8 @@ void Lattice<T>::collide_row_pull(std::int64_t c0, int nv) {
   T* ts = tau_state_.empty() ? nullptr : tau_state_.data() + c0;
   std::int64_t so[Q], dq[Q];
   for (int q = 0; q < Q; ++q) {
-    so[q] = q * n_ + c0 - off_[q];  // pull: f_q(x) = f*_q(x - e_q)
-    dq[q] = q * n_ + c0;
+    so[q] = post(c0 - off_[q], q);  // pull: f_q(x) = f*_q(x - e_q)
+    dq[q] = loc(c0, q, !odd_);      // where this collision's f*_q(x) goes
   }
   // Coupling fields (force 3 per cell, tau override 1 per cell, lane layout) are passed only
   // where this row holds a non-zero entry, so rows away from grains keep the kernel without
@@ -84,7 +84,10 @@ void Lattice<T>::collide_row_pull(std::int64_t c0, int nv) {
   const T* tr = tau_ovr_.empty() ? nullptr : tau_ovr_.data() + c0;
   if (fr && std::all_of(fr, fr + 3 * nv, [](T x) { return x == T(0); })) fr = nullptr;
   if (tr && std::all_of(tr, tr + nv, [](T x) { return x == T(0); })) tr = nullptr;
-  collide_span_any<T>(src_, so, dst_, dq, nv, gx_, gy_, gz_, cp_, ts, fr, tr);
+  if (aa_)  // every lane reads and writes the same 19 locations of the one array
+    collide_span_any<T, true>(src_, so, dst_, dq, nv, gx_, gy_, gz_, cp_, ts, fr, tr);
+  else
+    collide_span_any<T>(src_, so, dst_, dq, nv, gx_, gy_, gz_, cp_, ts, fr, tr);
 }
 
 template <class T>
@@ -92,9 +95,10 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
   const int nv = i1 - i0;
-  const T* __restrict s = src_;
-  T* __restrict d = dst_;
-  const std::int64_t n = n_;
+  // No __restrict: with AA streaming src_ == dst_ (each lane's reads and writes are its own
+  // locations, read before they are written).
+  const T* s = src_;
+  T* d = dst_;
   T* ts = tau_state_.empty() ? nullptr : tau_state_.data();
   const bool fs = free_surface_;
   const bool has_f = !force_.empty(), has_t = !tau_ovr_.empty();
@@ -116,12 +120,12 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         // prefetcher to follow 19 streams).
         const std::int64_t cn = j + 1 < j1 ? c0 + sx_ : index(i0, j0, k + 1);
         for (int q = 0; q < Q; ++q) {
-          const T* p = s + q * n + cn - off_[q];
+          const T* p = s + post(cn - off_[q], q);
           __builtin_prefetch(p);
           __builtin_prefetch(p + BX - 1);
           // The cell's own outgoing populations (bounce-back, mass exchange).
-          __builtin_prefetch(s + q * n + cn);
-          __builtin_prefetch(s + q * n + cn + BX - 1);
+          __builtin_prefetch(s + post(cn, q));
+          __builtin_prefetch(s + post(cn, q) + BX - 1);
         }
         if (ts) __builtin_prefetch(ts + cn), __builtin_prefetch(ts + cn + BX - 1);
         if (fs) {
@@ -144,7 +148,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
       // Plain pull of the whole row (contiguous per direction); lanes whose upstream
       // neighbour is not fluid are patched below.
       for (int q = 0; q < Q; ++q) {
-        const T* __restrict p = s + q * n + c0 - off_[q];
+        const T* __restrict p = s + post(c0 - off_[q], q);
         if (nv == BX) {
 #pragma omp simd
           for (int v = 0; v < BX; ++v) fr[q][v] = p[v];
@@ -193,7 +197,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         if (iface) {
           T r = 1;
           for (int q = 0; q < Q; ++q) {
-            const T val = s[q * n + c];
+            const T val = s[post(c, q)];
             r += val;
             ux0 += T(ex[q]) * val;
             uy0 += T(ey[q]) * val;
@@ -221,7 +225,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           const std::int64_t nb = c - off_[q];
           const std::uint8_t t = flags_[nb];
           const int qb = opp(q);
-          const T out = s[qb * n + c];
+          const T out = s[post(c, qb)];
           if (t == kLiquid) {
             if (iface) dm += double(fr[q][v]) - double(out);
           } else if (t == kInterface) {
@@ -265,7 +269,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
             const std::int64_t sc = c - (keep[0] + sx_ * (keep[1] + sy_ * keep[2]));
             const std::uint8_t ts2 = flags_[sc];
             if (flipped && sc != c && (ts2 == kLiquid || ts2 == kInterface)) {
-              const T in = s[qr * n + sc];
+              const T in = s[post(sc, qr)];
               fr[q][v] = in;
               if (iface) {
                 const double wgt = ts2 == kLiquid ? 1.0 : 0.5 * (double(phic) + double(phi_[sc]));
@@ -278,7 +282,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
             const Vec3& uw = wall_u_lu_[t - kMoving0];
             fr[q][v] = out + T(6.0 * w[q] * (ex[q] * uw.x() + ey[q] * uw.y() + ez[q] * uw.z()));
           } else {  // kOpen: zero gradient; what crosses the face leaves the domain
-            const T in = s[q * n + c];
+            const T in = s[post(c, q)];
             fr[q][v] = in;
             if (iface) dm += double(in) - double(out);
             out_total += double(out) - double(in);
@@ -342,7 +346,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         std::int64_t so[Q], dq[Q];
         for (int q = 0; q < Q; ++q) {
           so[q] = q * BX;
-          dq[q] = q * n + c0;
+          dq[q] = loc(c0, q, !odd_);
         }
         collide_span_any<T>(&fr[0][0], so, d, dq, nv, gx_, gy_, gz_, cp_, ts ? tsr : nullptr,
                             has_f || any_drop ? fe : nullptr, has_t ? tov : nullptr,
@@ -356,7 +360,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
             for (int a = 0; a < 3; ++a) tgt_force_[3 * (c0 + v) + a] = ftg[3 * v + a];
       }
       for (int q = 0; q < Q && has_g; ++q) {
-        T* __restrict p = d + q * n + c0;
+        T* __restrict p = d + loc(c0, q, !odd_);
         // Non-fluid lanes hold the rest state; writing them is harmless (gas and solid
         // populations are never read) and keeps the store unmasked.
         if (nv == BX) {

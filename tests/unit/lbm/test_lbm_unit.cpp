@@ -298,3 +298,95 @@ TEST(Periodic, XInvariantFlowStaysTheSameInEveryColumn) {
   EXPECT_GT(umax, 1e-3);  // the flow is not at rest
   EXPECT_LT(diff, 1e-12 * umax);
 }
+
+// In-place AA streaming (docs/lbm.md "In-place streaming") stores the same post-collision
+// populations at other places of one array, so it must give bit for bit the numbers of the
+// two-array pull. A box periodic in x and y, a no-slip wall at z = 0 and a moving lid at z = nz
+// (bounce-back with the wall term), capped Bingham (node tau state), a body force, a per-cell
+// force, a viscosity override and a velocity target, an initial shear and swirl; nx = 20 puts
+// the periodic faces in a full and a partial brick. Both schemes run 37 steps (ending on an odd
+// step) and 38, float and double. Reference: exact equality of density and velocity in every
+// cell, of the fluid mass and of the momentum (same arithmetic in the same order).
+namespace {
+FluidConfig aa_scene(const std::string& prec, const std::string& streaming) {
+  FluidConfig c = lbmtest::lattice_config(0.8, "trt", 3.0 / 16.0, prec);
+  c.streaming = streaming;
+  c.rheology.name = "bingham_capped";
+  c.rheology.sigma_y_Pa = 2e-5;
+  c.gravity_m_s2 = Vec3(2e-5, 0, -1e-5);
+  c.geometry.lo_m = Vec3::Zero();
+  c.geometry.hi_m = Vec3(20, 9, 10);
+  c.geometry.faces = {Face::periodic, Face::periodic, Face::periodic,
+                      Face::periodic, Face::wall,     Face::wall};
+  c.geometry.wall_velocity_m_s[5] = Vec3(0.02, 0.005, 0);
+  return c;
+}
+
+void aa_prepare(Solver& s) {
+  const auto d = s.dims();
+  for (int k = 0; k < d[2]; ++k)
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i) {
+        const double x = (i + 0.5) / d[0], y = (j + 0.5) / d[1], z = (k + 0.5) / d[2];
+        s.set_equilibrium(s.cell(i, j, k), 1.0 + 0.01 * std::sin(2 * M_PI * x),
+                          Vec3(0.02 * z + 0.01 * std::sin(2 * M_PI * y),
+                               0.01 * std::cos(2 * M_PI * x), 0.005 * std::sin(2 * M_PI * x) * z));
+      }
+  s.set_force_density(s.cell(3, 4, 5), Vec3(1e-4, -2e-4, 5e-5));
+  s.set_force_density(s.cell(19, 0, 9), Vec3(-1e-4, 0, 1e-4));
+  s.set_viscosity_override(s.cell(10, 2, 3), 0.5);
+  s.set_velocity_target(s.cell(15, 8, 0), Vec3(0.01, 0.0, 0.0), 0.5);
+}
+}  // namespace
+
+TEST(Streaming, InPlaceAaGivesTheTwoArrayNumbersBitForBit) {
+  log::set_level(log::Level::warn);
+  for (const std::string prec : {"double", "float"})
+    for (const int steps : {37, 38}) {
+      Solver a(aa_scene(prec, "aa")), b(aa_scene(prec, "two_array"));
+      ASSERT_EQ(a.streaming(), "aa");
+      ASSERT_EQ(b.streaming(), "two_array");
+      EXPECT_LT(a.bytes_per_cell(), b.bytes_per_cell());  // one population array instead of two
+      aa_prepare(a);
+      aa_prepare(b);
+      for (int n = 0; n < steps; ++n) {
+        a.step();
+        b.step();
+      }
+      const auto d = a.dims();
+      long long differ = 0;
+      double umax = 0;
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            const auto c = a.cell(i, j, k);
+            const Vec3 ua = a.velocity_lu(c), ub = b.velocity_lu(c);
+            umax = std::max(umax, ub.norm());
+            differ += a.density_lu(c) != b.density_lu(c) || ua != ub;
+          }
+      EXPECT_EQ(differ, 0) << prec << ", " << steps << " steps";
+      EXPECT_GT(umax, 5e-3);  // not at rest
+      EXPECT_EQ(a.fluid_mass_kg(), b.fluid_mass_kg());
+      EXPECT_EQ(a.momentum_kg_m_s(), b.momentum_kg_m_s());
+      EXPECT_EQ(a.applied_target_force_N(a.cell(15, 8, 0)), b.applied_target_force_N(b.cell(15, 8, 0)));
+    }
+}
+
+// "auto" takes in-place streaming only where every boundary rule is local; "aa" elsewhere is an
+// input error naming the key and what is allowed.
+TEST(Streaming, AutoKeepsTwoArraysWhereARuleReadsAFluidNeighbour) {
+  log::set_level(log::Level::warn);
+  FluidConfig c = lbmtest::channel(8, 0.8, "trt", 3.0 / 16.0, "double");
+  EXPECT_EQ(Solver(c).streaming(), "aa");
+  c.geometry.faces[2] = Face::free_slip;
+  EXPECT_EQ(Solver(c).streaming(), "two_array");
+  c.streaming = "aa";
+  try {
+    Solver s(c);
+    ADD_FAILURE() << "in-place streaming with a free-slip wall was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.streaming"), std::string::npos) << e.what();
+  }
+  c.streaming = "pull";
+  EXPECT_THROW(Solver s(c), InputError);
+}
