@@ -84,6 +84,16 @@ void Lattice<T>::collide_row_pull(std::int64_t c0, int nv) {
   const T* tr = tau_ovr_.empty() ? nullptr : tau_ovr_.data() + c0;
   if (fr && std::all_of(fr, fr + 3 * nv, [](T x) { return x == T(0); })) fr = nullptr;
   if (tr && std::all_of(tr, tr + nv, [](T x) { return x == T(0); })) tr = nullptr;
+  if constexpr (sizeof(T) == 4) {
+    // Software prefetch of the row one row ahead (the next row of the plane in a long unit),
+    // every line of its 19 load streams (docs/lbm.md "In-place streaming": float box 1.2-1.45x
+    // in paired in-process runs, double 0.84-1.12x, so float only).
+    for (int q = 0; q < Q; ++q) {
+      const T* p = src_ + so[q] + sx_;
+      for (int v = 0; v < nv; v += 16) __builtin_prefetch(p + v, 1, 3);
+      __builtin_prefetch(p + nv - 1, 1, 3);
+    }
+  }
   if (aa_)  // every lane reads and writes the same 19 locations of the one array
     collide_span_any<T, true>(src_, so, dst_, dq, nv, gx_, gy_, gz_, cp_, ts, fr, tr);
   else
