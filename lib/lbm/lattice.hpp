@@ -3,7 +3,8 @@
 // face is lbm::Solver (solver.hpp).
 //
 // Layout: the bounding box of the domain is stored densely with one ghost layer, structure of
-// arrays f[q * n_cells + cell] (two copies, pull streaming). The real cells are grouped into
+// arrays f[q * n_cells + cell]: two copies with pull streaming, or one with in-place AA
+// streaming where every boundary rule of the scene is local (see loc()). The real cells are grouped into
 // bricks of 16 x 4 x 4; only bricks that hold liquid or interface cells are processed, and a
 // brick whose cells and halo are all liquid takes a branch-free path.
 #pragma once
