@@ -2,7 +2,8 @@
 # A/B throughput of two builds on this machine (benchmark, not a test). Shared machines drift by
 # up to 2x over minutes, so the two builds are run alternately, round after round, at 1 and 2
 # OpenMP threads (passive wait policy), and the table gives every round's median of --repeats and
-# the median over the rounds for each build, with the triad of each run.
+# the median over the rounds for each build, with the triad of each run. Cases are paired by their
+# position in the old build's list (name, precision; the streaming scheme of each side is printed).
 # Usage: bench/lbm/ab.sh OLD_EXE NEW_EXE [rounds, default 3] [box edge, default 96] [repeats, default 3]
 # THREADS="1 2" (default) picks the thread counts.
 set -euo pipefail
@@ -35,7 +36,9 @@ for t in [int(x) for x in sys.argv[3:]]:
         col = {w: [x["cases"][i]["mlups_median"] for x in runs[w]] for w in runs}
         bound = statistics.median([x["cases"][i]["bound_mlups"] for w in runs for x in runs[w]])
         mo, mn = statistics.median(col["old"]), statistics.median(col["new"])
-        print(f"{nm:32s} {pr:6s} old {' / '.join(f'{v:.1f}' for v in col['old']):>20s}  "
+        so = runs["old"][0]["cases"][i].get("streaming", "two_array")
+        sn = runs["new"][0]["cases"][i].get("streaming", "two_array")
+        print(f"{nm:32s} {pr:6s} {so}->{sn:9s} old {' / '.join(f'{v:.1f}' for v in col['old']):>20s}  "
               f"new {' / '.join(f'{v:.1f}' for v in col['new']):>20s}  median {mo:.1f} -> {mn:.1f} MLUPS "
               f"({mn / mo:.2f}x), new {100 * mn / bound:.0f} % of the bound {bound:.0f}, "
               f"{runs['new'][0]['cases'][i]['bytes_per_cell']:.0f} B/cell")
