@@ -1,5 +1,5 @@
 // Brick bookkeeping of the lattice (lattice.hpp): which bricks are active (hold liquid or
-// interface cells) and fast (brick and halo all liquid), the work units of the step, and the
+// interface cells) and fast (brick liquid, halo liquid or no-slip wall), the work units of the step, and the
 // interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
 #include <algorithm>
 
@@ -24,7 +24,8 @@ void Lattice<T>::refresh_bricks() {
           const std::uint8_t f = flags_[index(i, j, k)];
           const bool inner = i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
           if (inner && fluidish(f)) any = true;
-          if (f != kLiquid) all = false;
+          // Inner cells liquid; halo liquid or a no-slip wall (pre-filled, fill_wall_links).
+          if (f != kLiquid && (inner || !no_slip_wall(f))) all = false;
         }
     brick_active_[b] = any;
     brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
@@ -85,21 +86,27 @@ std::uint16_t Lattice<T>::interior_rows(int b) const {
   static_assert(BY * BZ <= 16, "row mask is 16 bits");
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
-  // all_liquid[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid throughout.
-  bool all_liquid[BZ + 2][BY + 2];
+  // halo_ok[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid or no-slip wall throughout
+  // (walls hold the bounce-back values, fill_wall_links); cells_liquid[k][j]: its cells i0..i1-1
+  // are liquid (a row's own lanes must be).
+  bool halo_ok[BZ + 2][BY + 2], cells_liquid[BZ + 2][BY + 2];
   for (int k = k0 - 1; k <= k1; ++k)
     for (int j = j0 - 1; j <= j1; ++j) {
       const std::uint8_t* f = flags_.data() + index(i0 - 1, j, k);
-      bool all = true;
-      for (int i = 0; i <= i1 - i0 + 1; ++i) all &= f[i] == kLiquid;
-      all_liquid[k - k0 + 1][j - j0 + 1] = all;
+      bool ok = true, liq = true;
+      for (int i = 0; i <= i1 - i0 + 1; ++i) {
+        ok &= f[i] == kLiquid || no_slip_wall(f[i]);
+        if (i >= 1 && i <= i1 - i0) liq &= f[i] == kLiquid;
+      }
+      halo_ok[k - k0 + 1][j - j0 + 1] = ok;
+      cells_liquid[k - k0 + 1][j - j0 + 1] = liq;
     }
   std::uint16_t m = 0;
   for (int k = k0; k < k1; ++k)
     for (int j = j0; j < j1; ++j) {
-      bool ok = true;
+      bool ok = cells_liquid[k - k0 + 1][j - j0 + 1];
       for (int dk = 0; dk < 3; ++dk)
-        for (int dj = 0; dj < 3; ++dj) ok &= all_liquid[k - k0 + dk][j - j0 + dj];
+        for (int dj = 0; dj < 3; ++dj) ok &= halo_ok[k - k0 + dk][j - j0 + dj];
       if (ok) m |= std::uint16_t(1u << ((j - j0) + BY * (k - k0)));
     }
   return m;

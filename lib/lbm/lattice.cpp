@@ -115,6 +115,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   build_ghost_pairs();
   init_fluid(cfg, conv);
   fill_ghost_state();
+  build_wall_links();
   refresh_bricks();
   log::info("lbm: ", n_fluid_cells(), " fluid cells (", n_interface_cells(), " interface), ",
             active_.size(), " active bricks, ", bytes_per_cell(), " bytes per stored cell");
@@ -360,6 +361,64 @@ void Lattice<T>::fill_ghost_populations(T* f) {
 }
 
 template <class T>
+void Lattice<T>::build_wall_links() {
+  wall_dst_.clear(), wall_src_.clear(), wall_dst1_.clear(), wall_src1_.clear();
+  wall_x_.clear(), wall_add_.clear(), wall_moving_.clear();
+  const int nb = nbx_ * nby_ * nbz_;
+  wall_start_.assign(nb + 1, 0);
+  for (int b = 0; b < nb; ++b) {
+    wall_start_[b] = std::int32_t(wall_x_.size());
+    const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
+    for (int k = k0; k < std::min(k0 + BZ, nz_); ++k)
+      for (int j = j0; j < std::min(j0 + BY, ny_); ++j)
+        for (int i = i0; i < std::min(i0 + BX, nx_); ++i) {
+          const std::int64_t x = index(i, j, k);
+          if (no_slip_wall(flags_[x])) continue;
+          for (int q = 1; q < Q; ++q) {
+            const std::int64_t sc = x - off_[q];
+            const std::uint8_t f = flags_[sc];
+            if (!no_slip_wall(f)) continue;
+            const bool moving = f != kSolid;
+            T add = T(0);
+            if (moving) {
+              const Vec3& uw = wall_u_lu_[f - kMoving0];
+              add = T(6.0 * w[q] * (ex[q] * uw.x() + ey[q] * uw.y() + ez[q] * uw.z()));
+            }
+            wall_x_.push_back(x);
+            wall_add_.push_back(add);
+            wall_moving_.push_back(moving);
+            for (int par = 0; par < (aa_ ? 2 : 1); ++par) {
+              auto& d = par ? wall_dst1_ : wall_dst_;
+              auto& sr = par ? wall_src1_ : wall_src_;
+              d.push_back(loc(sc, q, par == 1));
+              sr.push_back(loc(x, opp(q), par == 1));
+            }
+          }
+        }
+  }
+  wall_start_[nb] = std::int32_t(wall_x_.size());
+}
+
+template <class T>
+void Lattice<T>::fill_wall_links() {
+  if (wall_x_.empty()) return;
+  const bool par = aa_ && odd_;
+  const std::int64_t* __restrict d = (par ? wall_dst1_ : wall_dst_).data();
+  const std::int64_t* __restrict sr = (par ? wall_src1_ : wall_src_).data();
+  T* f = src_;
+  const int na = int(active_.size());
+#pragma omp parallel for schedule(dynamic, 16) if (na >= 64)
+  for (int a = 0; a < na; ++a) {
+    const int b = active_[a];
+    for (int l = wall_start_[b]; l < wall_start_[b + 1]; ++l) {
+      if (flags_[wall_x_[l]] != kLiquid) continue;
+      // The same value the per-lane rule computes: f*_qbar(x), plus the moving-wall term.
+      f[d[l]] = wall_moving_[l] ? f[sr[l]] + wall_add_[l] : f[sr[l]];
+    }
+  }
+}
+
+template <class T>
 void Lattice<T>::fill_ghost_flags() {
   for (std::size_t p = 0; p < ghost_dst_.size(); ++p) flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
 }
@@ -553,6 +612,7 @@ void Lattice<T>::check_finite(double t_s) const {
 template <class T>
 void Lattice<T>::step() {
   fill_ghost_populations(src_);
+  fill_wall_links();
   // Target forces are a record of the last collision: reset those of the previous one, and
   // this collision writes the cells targeted now.
   for (auto c : tgt_applied_)

@@ -130,6 +130,8 @@ class Lattice final : public LatticeBase {
   void fill_ghost_flags();                    // lattice.cpp: periodic ghosts take their source's flag
   void fill_ghost_surface();                  // lattice.cpp: fill and class (free surface)
   void fill_ghost_state();                    // lattice.cpp: both
+  void build_wall_links();                    // lattice.cpp: wall_* below, by brick
+  void fill_wall_links();                     // lattice.cpp: bounce-back values into the walls
   void stream_collide();                      // stream.cpp
   // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
   void collide_run_fast(int b, int nb, int ny);
@@ -152,6 +154,9 @@ class Lattice final : public LatticeBase {
     return odd_next ? std::int64_t(d3q19::opp(q)) * n_ + c : q * n_ + c + off_[q];
   }
   std::int64_t post(std::int64_t c, int q) const { return loc(c, q, odd_); }
+  static bool no_slip_wall(std::uint8_t f) {  // exact flag: kNew-marked cells are not walls
+    return f == kSolid || (f >= kMoving0 && f < kMoving0 + 6);
+  }
   bool fluidish(std::uint8_t fl) const {
     const int t = fl & kTypeMask;
     return t == kLiquid || t == kInterface;
@@ -199,6 +204,18 @@ class Lattice final : public LatticeBase {
   // Per brick, bit (j - j0) + BY (k - k0) set when that x-row and every cell its D3Q19 stencil
   // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).
   std::vector<std::uint16_t> brick_rows_;
+  // Wall links (halfway bounce-back by pre-filled walls): for each real cell x and direction q
+  // whose upstream cell s = x - e_q is a no-slip or moving wall, the population a pull of x
+  // reads from s, post(s, q), is set before the sweep to the bounce-back value
+  // post(x, qbar) (+ the moving-wall term), where x is liquid. Rows and bricks beside walls then
+  // take the plain pull. Grouped by the brick of x (wall_start_), so only active bricks' links
+  // are visited.
+  std::vector<std::int64_t> wall_dst_, wall_src_;  // post offsets (parity 0 and 1 for AA)
+  std::vector<std::int64_t> wall_dst1_, wall_src1_;
+  std::vector<std::int64_t> wall_x_;               // the liquid cell x of each link
+  std::vector<T> wall_add_;                        // moving-wall term (0 for a resting wall)
+  std::vector<std::uint8_t> wall_moving_;
+  std::vector<std::int32_t> wall_start_;           // CSR over bricks
   std::vector<int> active_;
   // Work units of the step: {first active index, count, brick rows}. A fast unit is a rectangle
   // of count x-neighbour bricks by `brick rows` y-neighbours (one brick layer), all fast,

@@ -167,52 +167,28 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           for (int v = nv; v < BX; ++v) fr[q][v] = T(0);
         }
       }
-      // Lanes whose every upstream neighbour is fluid (interface or liquid: flag - 1 <= 1) keep
-      // the plain pull; checked for the whole row at once (byte compares that vectorise).
-      // wall[v]: a liquid lane whose upstream neighbours are fluid or no-slip solid (flag - 1 <=
-      // 2): its boundary rule is the bounce-back alone, applied below for the whole row.
-      std::uint8_t plain[BX], wall[BX];
-      bool any_wall = false;
+      // Lanes whose every upstream neighbour is fluid (interface or liquid) or a no-slip solid
+      // (flag - 1 <= 2; the solid holds the bounce-back value, fill_wall_links) keep the plain
+      // pull; checked for the whole row at once (byte compares that vectorise).
+      std::uint8_t plain[BX];
       if (nv == BX) {
         // GCC/Clang vector extension: 16 flag bytes per compare (SSE2 on any x86-64).
         using Bytes = std::uint8_t __attribute__((vector_size(BX)));
         Bytes acc = Bytes{} == Bytes{};  // all lanes true (0xff)
-        Bytes accw = acc;
         for (int q = 1; q < Q; ++q) {
           Bytes x;
           std::memcpy(&x, flags_.data() + c0 - off_[q], BX);
-          acc &= (Bytes)(x - 1 <= 1);
-          accw &= (Bytes)(x - 1 <= 2);
+          acc &= (Bytes)(x - 1 <= 2);
         }
-        Bytes self;
-        std::memcpy(&self, flags_.data() + c0, BX);
-        accw &= (Bytes)(self == std::uint8_t(kLiquid)) & ~acc;
         std::memcpy(plain, &acc, BX);
-        std::memcpy(wall, &accw, BX);
-        for (int v = 0; v < BX; ++v) any_wall |= wall[v] != 0;
       } else {
         for (int v = 0; v < BX; ++v) {
-          unsigned all = v < nv, allw = v < nv && flags_[c0 + v] == kLiquid;
-          for (int q = 1; q < Q; ++q) {
-            const unsigned x = std::uint8_t(flags_[c0 + v - off_[q]] - 1);
-            all &= unsigned(x <= 1);
-            allw &= unsigned(x <= 2);
-          }
+          unsigned all = v < nv;
+          for (int q = 1; q < Q && all; ++q)
+            all &= unsigned(std::uint8_t(flags_[c0 + v - off_[q]] - 1) <= 2);
           plain[v] = std::uint8_t(all);
-          wall[v] = std::uint8_t(allw && !all);
-          any_wall |= wall[v] != 0;
         }
       }
-      if (any_wall)
-        for (int q = 1; q < Q; ++q) {
-          // Halfway bounce-back, f_q(x) = f*_qbar(x), where x - e_q is solid (as the per-lane
-          // rule below), for the wall lanes of the row at once.
-          const T* __restrict o = s + post(c0, opp(q));
-          const std::uint8_t* __restrict fl = flags_.data() + c0 - off_[q];
-#pragma omp simd
-          for (int v = 0; v < BX; ++v)
-            fr[q][v] = wall[v] && fl[v] == kSolid ? o[v] : fr[q][v];
-        }
       bool any_drop = false;
       for (int v = 0; v < BX; ++v) {
         drop[v] = 0;
@@ -223,7 +199,9 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         }
         const std::int64_t c = c0 + v;
         const bool iface = flags_[c] == kInterface;
-        if (!iface && (plain[v] || wall[v])) continue;  // plain pull, or bounce-back above
+        // A liquid lane with the plain pull needs no rule (walls are pre-filled; the per-lane
+        // rule below would give the same value).
+        if (!iface && plain[v]) continue;
         const T phic = fs ? phi_[c] : T(1);
         const int cls_c = iface ? nbcls_[c] : 0;
         bool attached = false;  // an interface neighbour touches liquid
