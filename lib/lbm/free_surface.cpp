@@ -227,8 +227,8 @@ void Lattice<T>::free_surface_update() {
             phi_[c] = T(0);
           }
         }
-    // Every row interior <=> the brick and its halo are all liquid (the rows' stencils cover
-    // the halo), which is the fast-path condition.
+    // Every row interior <=> the brick is liquid and its halo liquid or no-slip wall (the rows'
+    // stencils cover the halo), which is the fast-path condition.
     const std::uint16_t rows = any ? interior_rows(b) : std::uint16_t(0);
     std::uint16_t full = 0;
     for (int k = k0; k < k1; ++k)

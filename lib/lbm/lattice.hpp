@@ -6,7 +6,8 @@
 // arrays f[q * n_cells + cell]: two copies with pull streaming, or one with in-place AA
 // streaming where every boundary rule of the scene is local (see loc()). The real cells are grouped into
 // bricks of 16 x 4 x 4; only bricks that hold liquid or interface cells are processed, and a
-// brick whose cells and halo are all liquid takes a branch-free path.
+// brick whose cells are liquid and whose halo is liquid or no-slip wall (walls hold the
+// bounce-back values, fill_wall_links) takes a branch-free path.
 #pragma once
 #include <array>
 #include <cstdint>
