@@ -2,6 +2,7 @@ add_library(bd_lbm
   units.cpp
   lattice.cpp
   bricks.cpp
+  boundary.cpp
   fields.cpp
   stream.cpp
   free_surface.cpp

@@ -1,7 +1,7 @@
-// Lattice set-up (voxelisation, initial state, ghosts), per-cell queries, the Mach watch and the
-// step. The brick bookkeeping (active and fast bricks, work units, interior rows) is in
-// bricks.cpp; the fields the coupling writes (force, viscosity override, velocity targets, set
-// state) are in fields.cpp.
+// Lattice set-up (voxelisation, streaming scheme, initial state), per-cell queries, the Mach
+// watch and the step. The brick bookkeeping (active and fast bricks, work units, interior rows)
+// is in bricks.cpp; the ghost and wall copies before a sweep in boundary.cpp; the fields the
+// coupling writes (force, viscosity override, velocity targets, set state) in fields.cpp.
 #include "lbm/lattice.hpp"
 
 #include <algorithm>
@@ -220,51 +220,6 @@ void Lattice<T>::choose_streaming(const FluidConfig& cfg) {
 }
 
 template <class T>
-void Lattice<T>::build_ghost_pairs() {
-  ghost_dst_.clear();
-  ghost_src_.clear();
-  for (int k = -1; k <= nz_; ++k)
-    for (int j = -1; j <= ny_; ++j)
-      for (int i = -1; i <= nx_; ++i) {
-        if (i >= 0 && i < nx_ && j >= 0 && j < ny_ && k >= 0 && k < nz_) continue;
-        const std::int64_t c = index(i, j, k);
-        const std::int64_t s = canon(c);
-        if (s != c) {
-          ghost_dst_.push_back(c);
-          ghost_src_.push_back(s);
-        }
-      }
-  for (int par = 0; par < 2; ++par) {
-    ghost_pop_dst_[par].clear();
-    ghost_pop_src_[par].clear();
-  }
-  for (int q = 0; q < Q; ++q)
-    for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
-      int i, j, k;
-      coords(ghost_dst_[p], i, j, k);
-      const int a = i + ex[q], b = j + ey[q], c = k + ez[q];
-      if (a < -1 || a > nx_ || b < -1 || b > ny_ || c < -1 || c > nz_) continue;
-      const bool real = a >= 0 && a < nx_ && b >= 0 && b < ny_ && c >= 0 && c < nz_;
-      const int t = flags_[canon(index(a, b, c))] & kTypeMask;
-      if (!real && t != kSolid && t != kSlip && t < kMoving0) continue;
-      if (!aa_) {
-        ghost_pop_dst_[0].push_back(q * n_ + ghost_dst_[p]);
-        ghost_pop_src_[0].push_back(q * n_ + ghost_src_[p]);
-        continue;
-      }
-      // AA: only pulls by real cells (the scene has no free-slip cells). Before an even step the
-      // copy moves f*_q that an edge cell pushed into the ghost layer over to the real cell
-      // across the periodic face; before an odd step it fills the ghost's slot the edge cell
-      // pulls from.
-      if (!real) continue;
-      for (int par = 0; par < 2; ++par) {
-        ghost_pop_dst_[par].push_back(loc(ghost_dst_[p], q, par == 1));
-        ghost_pop_src_[par].push_back(loc(ghost_src_[p], q, par == 1));
-      }
-    }
-}
-
-template <class T>
 void Lattice<T>::init_fluid(const FluidConfig& cfg, const Converter& conv) {
   const auto& g = cfg.geometry;
   const Vec3 g_lu(gx_, gy_, gz_);
@@ -348,94 +303,6 @@ std::uint8_t Lattice<T>::classify(std::int64_t c) const {
     gas_nb |= t == kGas;
   }
   return !liquid_nb ? 1 : !gas_nb ? 2 : 0;
-}
-
-template <class T>
-void Lattice<T>::fill_ghost_populations(T* f) {
-  const int par = aa_ && odd_;
-  const std::int64_t m = std::int64_t(ghost_pop_dst_[par].size());
-  const std::int64_t* __restrict d = ghost_pop_dst_[par].data();
-  const std::int64_t* __restrict s = ghost_pop_src_[par].data();
-#pragma omp parallel for schedule(static) if (m > 8192)
-  for (std::int64_t p = 0; p < m; ++p) f[d[p]] = f[s[p]];
-}
-
-template <class T>
-void Lattice<T>::build_wall_links() {
-  wall_dst_.clear(), wall_src_.clear(), wall_dst1_.clear(), wall_src1_.clear();
-  wall_x_.clear(), wall_add_.clear(), wall_moving_.clear();
-  const int nb = nbx_ * nby_ * nbz_;
-  wall_start_.assign(nb + 1, 0);
-  for (int b = 0; b < nb; ++b) {
-    wall_start_[b] = std::int32_t(wall_x_.size());
-    const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
-    for (int k = k0; k < std::min(k0 + BZ, nz_); ++k)
-      for (int j = j0; j < std::min(j0 + BY, ny_); ++j)
-        for (int i = i0; i < std::min(i0 + BX, nx_); ++i) {
-          const std::int64_t x = index(i, j, k);
-          if (no_slip_wall(flags_[x])) continue;
-          for (int q = 1; q < Q; ++q) {
-            const std::int64_t sc = x - off_[q];
-            const std::uint8_t f = flags_[sc];
-            if (!no_slip_wall(f)) continue;
-            const bool moving = f != kSolid;
-            T add = T(0);
-            if (moving) {
-              const Vec3& uw = wall_u_lu_[f - kMoving0];
-              add = T(6.0 * w[q] * (ex[q] * uw.x() + ey[q] * uw.y() + ez[q] * uw.z()));
-            }
-            wall_x_.push_back(x);
-            wall_add_.push_back(add);
-            wall_moving_.push_back(moving);
-            for (int par = 0; par < (aa_ ? 2 : 1); ++par) {
-              auto& d = par ? wall_dst1_ : wall_dst_;
-              auto& sr = par ? wall_src1_ : wall_src_;
-              d.push_back(loc(sc, q, par == 1));
-              sr.push_back(loc(x, opp(q), par == 1));
-            }
-          }
-        }
-  }
-  wall_start_[nb] = std::int32_t(wall_x_.size());
-}
-
-template <class T>
-void Lattice<T>::fill_wall_links() {
-  if (wall_x_.empty()) return;
-  const bool par = aa_ && odd_;
-  const std::int64_t* __restrict d = (par ? wall_dst1_ : wall_dst_).data();
-  const std::int64_t* __restrict sr = (par ? wall_src1_ : wall_src_).data();
-  T* f = src_;
-  const int na = int(active_.size());
-#pragma omp parallel for schedule(dynamic, 16) if (na >= 64)
-  for (int a = 0; a < na; ++a) {
-    const int b = active_[a];
-    for (int l = wall_start_[b]; l < wall_start_[b + 1]; ++l) {
-      if (flags_[wall_x_[l]] != kLiquid) continue;
-      // The same value the per-lane rule computes: f*_qbar(x), plus the moving-wall term.
-      f[d[l]] = wall_moving_[l] ? f[sr[l]] + wall_add_[l] : f[sr[l]];
-    }
-  }
-}
-
-template <class T>
-void Lattice<T>::fill_ghost_flags() {
-  for (std::size_t p = 0; p < ghost_dst_.size(); ++p) flags_[ghost_dst_[p]] = flags_[ghost_src_[p]];
-}
-
-template <class T>
-void Lattice<T>::fill_ghost_surface() {
-  if (!free_surface_) return;
-  for (std::size_t p = 0; p < ghost_dst_.size(); ++p) {
-    phi_[ghost_dst_[p]] = phi_[ghost_src_[p]];
-    nbcls_[ghost_dst_[p]] = nbcls_[ghost_src_[p]];
-  }
-}
-
-template <class T>
-void Lattice<T>::fill_ghost_state() {
-  fill_ghost_flags();
-  fill_ghost_surface();
 }
 
 template <class T>

@@ -123,23 +123,23 @@ class Lattice final : public LatticeBase {
   void build_flags(const FluidConfig& cfg, const Converter& conv);
   void init_fluid(const FluidConfig& cfg, const Converter& conv);
   void choose_streaming(const FluidConfig& cfg);  // aa_, the population arrays
-  void build_ghost_pairs();
+  void build_ghost_pairs();  // boundary.cpp
   void refresh_bricks();  // bricks.cpp
   void build_units();  // units_ from active_ and brick_fast_ (bricks.cpp)
   // step parts
-  void fill_ghost_populations(T* f);          // lattice.cpp
-  void fill_ghost_flags();                    // lattice.cpp: periodic ghosts take their source's flag
-  void fill_ghost_surface();                  // lattice.cpp: fill and class (free surface)
-  void fill_ghost_state();                    // lattice.cpp: both
-  void build_wall_links();                    // lattice.cpp: wall_* below, by brick
-  void fill_wall_links();                     // lattice.cpp: bounce-back values into the walls
+  void fill_ghost_populations(T* f);          // boundary.cpp
+  void fill_ghost_flags();                    // boundary.cpp: periodic ghosts take their source's flag
+  void fill_ghost_surface();                  // boundary.cpp: fill and class (free surface)
+  void fill_ghost_state();                    // boundary.cpp: both
+  void build_wall_links();                    // boundary.cpp: wall_* below, by brick
+  void fill_wall_links();                     // boundary.cpp: bounce-back values into the walls
   void stream_collide();                      // stream.cpp
   // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
   void collide_run_fast(int b, int nb, int ny);
   // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
   double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
-  std::uint16_t interior_rows(int b) const;   // bricks.cpp: rows of b whose stencil is liquid
+  std::uint16_t interior_rows(int b) const;   // bricks.cpp: rows of b, liquid, stencil liquid or wall
   void refresh_interior_rows();               // bricks.cpp: brick_rows_ of the active bricks
   void free_surface_update();                 // free_surface.cpp
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
@@ -155,6 +155,13 @@ class Lattice final : public LatticeBase {
     return odd_next ? std::int64_t(d3q19::opp(q)) * n_ + c : q * n_ + c + off_[q];
   }
   std::int64_t post(std::int64_t c, int q) const { return loc(c, q, odd_); }
+  // Halfway bounce-back term of a wall moving with wall_u_lu_[face] for the population q that
+  // a cell pulls from it: 6 w_q e_q . u_w (lattice units).
+  T moving_wall_term(int face, int q) const {
+    const Vec3& uw = wall_u_lu_[face];
+    return T(6.0 * d3q19::w[q] *
+             (d3q19::ex[q] * uw.x() + d3q19::ey[q] * uw.y() + d3q19::ez[q] * uw.z()));
+  }
   static bool no_slip_wall(std::uint8_t f) {  // exact flag: kNew-marked cells are not walls
     return f == kSolid || (f >= kMoving0 && f < kMoving0 + 6);
   }
@@ -202,8 +209,9 @@ class Lattice final : public LatticeBase {
   // [0]: two arrays, or AA before an even step; [1]: AA before an odd step
   std::vector<std::int64_t> ghost_pop_dst_[2], ghost_pop_src_[2];
   std::vector<std::uint8_t> brick_active_, brick_fast_;
-  // Per brick, bit (j - j0) + BY (k - k0) set when that x-row and every cell its D3Q19 stencil
-  // reads are liquid: such rows of a general brick take the plain pull (no per-lane checks).
+  // Per brick, bit (j - j0) + BY (k - k0) set when that x-row is liquid and every cell its
+  // D3Q19 stencil reads is liquid or a no-slip wall (pre-filled, fill_wall_links): such rows of
+  // a general brick take the plain pull (no per-lane checks).
   std::vector<std::uint16_t> brick_rows_;
   // Wall links (halfway bounce-back by pre-filled walls): for each real cell x and direction q
   // whose upstream cell s = x - e_q is a no-slip or moving wall, the population a pull of x
@@ -211,8 +219,8 @@ class Lattice final : public LatticeBase {
   // post(x, qbar) (+ the moving-wall term), where x is liquid. Rows and bricks beside walls then
   // take the plain pull. Grouped by the brick of x (wall_start_), so only active bricks' links
   // are visited.
-  std::vector<std::int64_t> wall_dst_, wall_src_;  // post offsets (parity 0 and 1 for AA)
-  std::vector<std::int64_t> wall_dst1_, wall_src1_;
+  // post offsets; [0]: two arrays, or AA before an even step; [1]: AA before an odd step
+  std::vector<std::int64_t> wall_dst_[2], wall_src_[2];
   std::vector<std::int64_t> wall_x_;               // the liquid cell x of each link
   std::vector<T> wall_add_;                        // moving-wall term (0 for a resting wall)
   std::vector<std::uint8_t> wall_moving_;

@@ -292,8 +292,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
               fr[q][v] = out;
             }
           } else if (t >= kMoving0) {
-            const Vec3& uw = wall_u_lu_[t - kMoving0];
-            fr[q][v] = out + T(6.0 * w[q] * (ex[q] * uw.x() + ey[q] * uw.y() + ez[q] * uw.z()));
+            fr[q][v] = out + moving_wall_term(t - kMoving0, q);
           } else {  // kOpen: zero gradient; what crosses the face leaves the domain
             const T in = s[post(c, q)];
             fr[q][v] = in;
