@@ -100,19 +100,21 @@ void Lattice<T>::build_wall_links() {
 template <class T>
 void Lattice<T>::fill_wall_links() {
   if (wall_x_.empty()) return;
+  const int na = int(active_.size());
+#pragma omp parallel for schedule(dynamic, 16) if (na >= 64)
+  for (int a = 0; a < na; ++a) fill_brick_walls(active_[a]);
+}
+
+template <class T>
+void Lattice<T>::fill_brick_walls(int b) {
   const int par = aa_ && odd_;
   const std::int64_t* __restrict d = wall_dst_[par].data();
   const std::int64_t* __restrict sr = wall_src_[par].data();
   T* f = src_;
-  const int na = int(active_.size());
-#pragma omp parallel for schedule(dynamic, 16) if (na >= 64)
-  for (int a = 0; a < na; ++a) {
-    const int b = active_[a];
-    for (int l = wall_start_[b]; l < wall_start_[b + 1]; ++l) {
-      if (flags_[wall_x_[l]] != kLiquid) continue;
-      // The same value the per-lane rule computes: f*_qbar(x), plus the moving-wall term.
-      f[d[l]] = wall_moving_[l] ? f[sr[l]] + wall_add_[l] : f[sr[l]];
-    }
+  for (int l = wall_start_[b]; l < wall_start_[b + 1]; ++l) {
+    if (flags_[wall_x_[l]] != kLiquid) continue;
+    // The same value the per-lane rule computes: f*_qbar(x), plus the moving-wall term.
+    f[d[l]] = wall_moving_[l] ? f[sr[l]] + wall_add_[l] : f[sr[l]];
   }
 }
 
@@ -141,6 +143,7 @@ void Lattice<T>::fill_ghost_state() {
   template void Lattice<T>::fill_ghost_populations(T*);  \
   template void Lattice<T>::build_wall_links();          \
   template void Lattice<T>::fill_wall_links();           \
+  template void Lattice<T>::fill_brick_walls(int);       \
   template void Lattice<T>::fill_ghost_flags();          \
   template void Lattice<T>::fill_ghost_surface();        \
   template void Lattice<T>::fill_ghost_state();

@@ -2,6 +2,7 @@
 // interface cells) and fast (brick liquid, halo liquid or no-slip wall), the work units of the step, and the
 // interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
 #include <algorithm>
+#include <cstring>
 
 #include "lbm/lattice.hpp"
 
@@ -90,13 +91,32 @@ std::uint16_t Lattice<T>::interior_rows(int b) const {
   // (walls hold the bounce-back values, fill_wall_links); cells_liquid[k][j]: its cells i0..i1-1
   // are liquid (a row's own lanes must be).
   bool halo_ok[BZ + 2][BY + 2], cells_liquid[BZ + 2][BY + 2];
+  // GCC/Clang vector extension: the 16 cells of a full-width row in one compare (the free-surface
+  // update calls this for every general brick each step).
+  using Bytes = std::uint8_t __attribute__((vector_size(BX)));
+  auto liquid_or_wall = [](std::uint8_t f) { return f == kLiquid || no_slip_wall(f); };
   for (int k = k0 - 1; k <= k1; ++k)
     for (int j = j0 - 1; j <= j1; ++j) {
       const std::uint8_t* f = flags_.data() + index(i0 - 1, j, k);
-      bool ok = true, liq = true;
-      for (int i = 0; i <= i1 - i0 + 1; ++i) {
-        ok &= f[i] == kLiquid || no_slip_wall(f[i]);
-        if (i >= 1 && i <= i1 - i0) liq &= f[i] == kLiquid;
+      bool ok = liquid_or_wall(f[0]) && liquid_or_wall(f[i1 - i0 + 1]), liq = true;
+      if (i1 - i0 == BX) {
+        Bytes x;
+        std::memcpy(&x, f + 1, BX);
+        // no_slip_wall: kSolid or kMoving0 .. kMoving0 + 5 (exact flags).
+        const Bytes lq = x == std::uint8_t(kLiquid);
+        const Bytes wl = (x == std::uint8_t(kSolid)) | (Bytes)(x - std::uint8_t(kMoving0) < 6);
+        const Bytes bad = ~(lq | wl);
+        static_assert(BX == 16, "two 64-bit words per row");
+        std::uint64_t a[2], w[2];
+        std::memcpy(a, &lq, BX);
+        std::memcpy(w, &bad, BX);
+        liq = (a[0] & a[1]) == ~std::uint64_t(0);
+        ok = ok && (w[0] | w[1]) == 0;
+      } else {
+        for (int i = 1; i <= i1 - i0; ++i) {
+          ok &= liquid_or_wall(f[i]);
+          liq &= f[i] == kLiquid;
+        }
       }
       halo_ok[k - k0 + 1][j - j0 + 1] = ok;
       cells_liquid[k - k0 + 1][j - j0 + 1] = liq;

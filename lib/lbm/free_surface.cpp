@@ -9,10 +9,10 @@
 //     neighbouring interface cells, or to a pool spread over all interface cells next step;
 // The open x+ face is a zero-gradient outflow handled in stream-collide (stream.cpp), which
 // counts the mass crossing it.
-// The pass over the candidate cells is serial (few cells); the scans are parallel.
+// The candidates of step 1 are listed by the collision of each interface cell (stream.cpp,
+// per thread); the passes over them are serial (few cells, tens per step in the dam break),
+// except the initialisation of new interface cells; the brick scans are parallel.
 #include <algorithm>
-
-#include <omp.h>
 
 #include "lbm/lattice.hpp"
 
@@ -20,54 +20,17 @@ namespace bd::lbm {
 
 using namespace d3q19;
 
-namespace {
-// Fill level below which an interface cell without liquid neighbours is emptied.
-constexpr double kDryFill = 0.1;
-}  // namespace
-
 template <class T>
 void Lattice<T>::free_surface_update() {
-  const int na = int(active_.size());
   const int nt = int(th_fill_.size());
-  for (int t = 0; t < nt; ++t) {
-    th_fill_[t].clear();
-    th_empty_[t].clear();
-    th_iface_[t].clear();
-  }
   T* d = dst_;
   const std::int64_t n = n_;
-  // 1. Candidates (parallel scan of the interface cells of active bricks).
-#pragma omp parallel if (na >= 64)
-  {
-    const int tid = omp_get_thread_num();
-#pragma omp for schedule(dynamic, 4)
-    for (int a = 0; a < na; ++a) {
-      const int b = active_[a];
-      if (brick_fast_[b]) continue;
-      const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
-      for (int k = k0; k < std::min(k0 + BZ, nz_); ++k)
-        for (int j = j0; j < std::min(j0 + BY, ny_); ++j)
-          for (int i = i0; i < std::min(i0 + BX, nx_); ++i) {
-            const std::int64_t c = index(i, j, k);
-            if (flags_[c] != kInterface) continue;
-            th_iface_[tid].push_back(c);
-            const double rho = rho_if_[c];  // this step's density, from the collision
-            bool gas_nb = false, fluid_nb = false, liquid_nb = false;
-            for (int q = 1; q < Q; ++q) {
-              const int t = flags_[c + off_[q]] & kTypeMask;
-              gas_nb |= t == kGas;
-              fluid_nb |= t == kLiquid || t == kInterface;
-              liquid_nb |= t == kLiquid;
-            }
-            // Nearly empty cells without a liquid neighbour (films, sheets, spray) empty: left
-            // alone they keep a full cell's momentum and accelerate under gravity in place.
-            if (mass_[c] > (1.0 + kappa_) * rho || !gas_nb) th_fill_[tid].push_back(c);
-            else if (mass_[c] < -kappa_ * rho || !fluid_nb ||
-                     (!liquid_nb && mass_[c] < kDryFill * rho))
-              th_empty_[tid].push_back(c);
-          }
-    }
-  }
+  // 1. The candidates were listed by the collision of each interface cell (stream.cpp), from its
+  // new mass and density and its neighbours' flags:
+  //  - fill: m > (1 + k) rho, or no gas neighbour;
+  //  - empty: m < -k rho, or no fluid neighbour (isolated), or a nearly empty cell without a
+  //    liquid neighbour (m < kDryFill rho: films, sheets and spray left alone keep a full cell's
+  //    momentum and accelerate under gravity in place).
   // Neighbour c + e_q, periodic ghosts mapped to their source cell (canon costs three integer
   // divisions: skipped where the lattice has no periodic face).
   const bool periodic = !ghost_dst_.empty();
@@ -96,7 +59,11 @@ void Lattice<T>::free_surface_update() {
           flags_[m] = f & ~kToGas;
         }
       }
-  for (std::int64_t m : new_iface_) {
+  // Each new cell writes only its own state and reads neighbours that are not new: parallel.
+  const std::int64_t n_new = std::int64_t(new_iface_.size());
+#pragma omp parallel for schedule(static) if (n_new >= 16)
+  for (std::int64_t e = 0; e < n_new; ++e) {
+    const std::int64_t m = new_iface_[e];
     double rs = 0, jx = 0, jy = 0, jz = 0;
     int cnt = 0;
     for (int q = 1; q < Q; ++q) {
@@ -128,6 +95,19 @@ void Lattice<T>::free_surface_update() {
     rho_if_[m] = T(r);
     if (!tau_state_.empty()) tau_state_[m] = cp_.tau_max;
   }
+  // A liquid cell m turning interface ends the fast state of the bricks whose cells or halo hold
+  // it (the brick of m and, at a brick face, the neighbouring bricks).
+  auto unfast_around = [&](std::int64_t m) {
+    int ii, jj, kk;
+    coords(m, ii, jj, kk);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int i = ii + di, j = jj + dj, k = kk + dk;
+          if (i < 0 || i >= nx_ || j < 0 || j >= ny_ || k < 0 || k >= nz_) continue;
+          brick_fast_[(i / BX) + nbx_ * ((j / BY) + nby_ * (k / BZ))] = 0;
+        }
+  };
   // 2c. Emptied cells: liquid neighbours -> interface with their full mass.
   for (int t = 0; t < nt; ++t)
     for (std::int64_t c : th_empty_[t]) {
@@ -138,6 +118,7 @@ void Lattice<T>::free_surface_update() {
           flags_[m] = kInterface;
           mass_[m] = rho_of(d, m);
           rho_if_[m] = T(mass_[m]);
+          unfast_around(m);
         }
       }
     }
@@ -208,6 +189,11 @@ void Lattice<T>::free_surface_update() {
 #pragma omp parallel for schedule(dynamic, 4) if (na2 >= 64)
   for (int a = 0; a < na2; ++a) {
     const int b = active_[a];
+    // A fast brick (liquid, halo liquid or wall) changes only where a liquid cell of it or of its
+    // halo became interface (2c), which cleared its fast flag: the others keep phi = 1, every
+    // row interior and the fast flag. Periodic lattices recompute every brick (the ghost copies
+    // of converted cells lie in the halo of bricks at the far face).
+    if (brick_fast_[b] && !periodic) continue;
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
     const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
     bool any = false;

@@ -442,7 +442,9 @@ Vec3 Lattice<T>::momentum_lu() const {
 
 template <class T>
 void Lattice<T>::check_finite(double t_s) const {
-  for (int b : active_) {
+  // One brick: false if a fluid cell's density is not finite and positive or its speed is above
+  // the Mach watch; report: throw the error for the first such cell instead.
+  auto scan = [&](int b, bool report) {
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
     for (int k = k0; k < std::min(k0 + BZ, nz_); ++k)
       for (int j = j0; j < std::min(j0 + BY, ny_); ++j)
@@ -450,36 +452,49 @@ void Lattice<T>::check_finite(double t_s) const {
           const std::int64_t c = index(i, j, k);
           if (!fluidish(flags_[c])) continue;
           const double r = rho_of(src_, c);
+          const bool bad_r = !std::isfinite(r) || r <= 0.0;
+          const double u = bad_r ? 0.0 : u_lu(c).norm();
+          if (!bad_r && u <= u_abort_) continue;
+          if (!report) return false;
           const char* kind = flags_[c] == kInterface ? "interface" : "liquid";
-          if (!std::isfinite(r) || r <= 0.0)
+          if (bad_r)
             throw NumericalError("lbm", log::cat("density ", r, " at ", kind, " cell (", i, ", ",
                                                  j, ", ", k, ") at t = ", t_s, " s"));
-          const double u = u_lu(c).norm();
-          if (!(u <= u_abort_)) {
-            int n_gas = 0, n_liq = 0, n_if = 0;
-            for (int q = 1; q < Q; ++q) {
-              const int t = flags_[c + off_[q]] & kTypeMask;
-              n_gas += t == kGas;
-              n_liq += t == kLiquid;
-              n_if += t == kInterface;
-            }
-            throw NumericalError(
-                "lbm", log::cat("lattice speed |u| = ", u, " above the limit ", u_abort_,
-                                " (Mach ", u / std::sqrt(cs2), ") at ", kind, " cell (", i, ", ", j,
-                                ", ", k, "), density ", r, ", fill ", fill(c), ", neighbours ",
-                                n_liq, " liquid / ", n_if, " interface / ", n_gas, " gas",
-                                tau_state_.empty() ? std::string()
-                                                   : log::cat(", tau ", double(tau_state_[c])),
-                                " at t = ", t_s, " s; lower dt (larger u_max_expected) or refine"));
+          int n_gas = 0, n_liq = 0, n_if = 0;
+          for (int q = 1; q < Q; ++q) {
+            const int t = flags_[c + off_[q]] & kTypeMask;
+            n_gas += t == kGas;
+            n_liq += t == kLiquid;
+            n_if += t == kInterface;
           }
+          throw NumericalError(
+              "lbm", log::cat("lattice speed |u| = ", u, " above the limit ", u_abort_,
+                              " (Mach ", u / std::sqrt(cs2), ") at ", kind, " cell (", i, ", ", j,
+                              ", ", k, "), density ", r, ", fill ", fill(c), ", neighbours ",
+                              n_liq, " liquid / ", n_if, " interface / ", n_gas, " gas",
+                              tau_state_.empty() ? std::string()
+                                                 : log::cat(", tau ", double(tau_state_[c])),
+                              " at t = ", t_s, " s; lower dt (larger u_max_expected) or refine"));
         }
-  }
+    return true;
+  };
+  // Parallel scan for the first failing brick (in active order, as a serial scan would find
+  // it); that brick is scanned again serially to throw its error.
+  const int na = int(active_.size());
+  int first_bad = na;
+#pragma omp parallel for schedule(dynamic, 8) reduction(min : first_bad) if (na >= 64)
+  for (int a = 0; a < na; ++a)
+    if (a < first_bad && !scan(active_[a], false)) first_bad = a;
+  if (first_bad < na) scan(active_[first_bad], true);
 }
 
 template <class T>
 void Lattice<T>::step() {
   fill_ghost_populations(src_);
-  fill_wall_links();
+  // With two arrays the sweep fills each brick's wall links just before the brick (stream.cpp):
+  // the wall slots are then in cache when the pull reads them. In place (AA), other cells'
+  // collisions write wall slots during the sweep, so all links are filled before it.
+  if (aa_) fill_wall_links();
   // Target forces are a record of the last collision: reset those of the previous one, and
   // this collision writes the cells targeted now.
   for (auto c : tgt_applied_)

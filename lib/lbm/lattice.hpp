@@ -133,6 +133,7 @@ class Lattice final : public LatticeBase {
   void fill_ghost_state();                    // boundary.cpp: both
   void build_wall_links();                    // boundary.cpp: wall_* below, by brick
   void fill_wall_links();                     // boundary.cpp: bounce-back values into the walls
+  void fill_brick_walls(int b);               // boundary.cpp: the same for the links of brick b
   void stream_collide();                      // stream.cpp
   // stream.cpp: the rectangle of nb x ny fast bricks from b (x-neighbours, then brick rows)
   void collide_run_fast(int b, int nb, int ny);
@@ -215,8 +216,9 @@ class Lattice final : public LatticeBase {
   std::vector<std::uint16_t> brick_rows_;
   // Wall links (halfway bounce-back by pre-filled walls): for each real cell x and direction q
   // whose upstream cell s = x - e_q is a no-slip or moving wall, the population a pull of x
-  // reads from s, post(s, q), is set before the sweep to the bounce-back value
-  // post(x, qbar) (+ the moving-wall term), where x is liquid. Rows and bricks beside walls then
+  // reads from s, post(s, q), is set to the bounce-back value post(x, qbar) (+ the moving-wall
+  // term), where x is liquid: with two arrays by the sweep just before the brick of x, in place
+  // before the sweep. Rows and bricks beside walls then
   // take the plain pull. Grouped by the brick of x (wall_start_), so only active bricks' links
   // are visited.
   // post offsets; [0]: two arrays, or AA before an even step; [1]: AA before an odd step
@@ -240,7 +242,9 @@ class Lattice final : public LatticeBase {
   bool free_surface_;
   bool outlet_xmax_ = false;
   bool normal_rec_ = false;  // FluidConfig::surface_reconstruction == "normal"
-  double kappa_;
+  double kappa_;  // conversion band of the free surface (free_surface.cpp)
+  // Fill level below which an interface cell without liquid neighbours empties.
+  static constexpr double kDryFill = 0.1;
   double u_abort_ = 0.4;  // Mach watch (check_finite)
   double film_u2_ = 0.0;  // squared film speed limit (lattice); 0: off
   std::int64_t film_limited_ = 0;  // cell-steps the film limit acted on

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include <omp.h>
+
 #include "lbm/lattice.hpp"
 #include "lbm/row_kernel.hpp"
 
@@ -23,10 +25,23 @@ template <class T>
 void Lattice<T>::stream_collide() {
   const int na = int(active_.size()), nu = int(units_.size());
   double out = 0.0, lim_n = 0.0, lim_e = 0.0;
+  const bool walls = !wall_x_.empty();
+  if (free_surface_)  // the collision of each interface cell lists it and its conversion
+    for (std::size_t t = 0; t < th_fill_.size(); ++t) {
+      th_fill_[t].clear();
+      th_empty_[t].clear();
+      th_iface_[t].clear();
+    }
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int u = 0; u < nu; ++u) {
     const int a0 = units_[u][0], cnt = units_[u][1], ny = units_[u][2];
     const int b0 = active_[a0];
+    if (!aa_ && walls) {
+      // Wall links of the unit's bricks (lattice.cpp, step): a link's wall slot is read only by
+      // the pull of its cell, which lies in the brick, and src_ is not written in the sweep.
+      for (int r = 0; r < ny; ++r)
+        for (int x = 0; x < cnt; ++x) fill_brick_walls(b0 + r * nbx_ + x);
+    }
     if (!brick_fast_[b0]) {
       out += collide_brick_general(b0, lim_n, lim_e);
       continue;
@@ -118,6 +133,9 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
   T fe[3 * BX], tov[BX], tsr[BX], tg[4 * BX], ftg[3 * BX], sml[BX];
   double dmr[BX];
   T drop[BX];  // density of droplet lanes (0 = not a droplet)
+  std::uint8_t nbk[BX];  // interface lanes: neighbour kinds, bits kNbGas | kNbFluid | kNbLiquid
+  constexpr std::uint8_t kNbGas = 1, kNbFluid = 2, kNbLiquid = 4;
+  const int tid = fs ? omp_get_thread_num() : 0;
   bool lane[BX];
   double out_total = 0.0;  // mass that left through open faces
   const std::uint16_t rows = has_g ? 0 : brick_rows_[b];
@@ -204,6 +222,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         if (!iface && plain[v]) continue;
         const T phic = fs ? phi_[c] : T(1);
         const int cls_c = iface ? nbcls_[c] : 0;
+        std::uint8_t kinds = 0;
         bool attached = false;  // an interface neighbour touches liquid
         // Own velocity for the gas-side reconstruction, from the post-collision populations.
         T ux0 = 0, uy0 = 0, uz0 = 0;
@@ -239,6 +258,8 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           const std::uint8_t t = flags_[nb];
           const int qb = opp(q);
           const T out = s[post(c, qb)];
+          kinds |= t == kGas ? kNbGas : t == kLiquid ? kNbFluid | kNbLiquid
+                                      : t == kInterface ? kNbFluid : 0;
           if (t == kLiquid) {
             if (iface) dm += double(fr[q][v]) - double(out);
           } else if (t == kInterface) {
@@ -301,6 +322,7 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           }
         }
         dmr[v] = iface ? dm : 0.0;
+        nbk[v] = kinds;
         // The density of an interface cell: the collision, the droplet rule and the film limit
         // below keep it, so the free-surface update reads it from here.
         T r = 1;
@@ -386,7 +408,17 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
         if (!lane[v]) continue;
         const std::int64_t c = c0 + v;
         if (ts) ts[c] = tsr[v];
-        if (fs && flags_[c] == kInterface) mass_[c] += dmr[v];
+        if (fs && flags_[c] == kInterface) {
+          // The cell's mass and density are final for this step: list it and its conversion
+          // for the free-surface update (free_surface.cpp, step 1).
+          const double m = mass_[c] += dmr[v], rho = rho_if_[c];
+          th_iface_[tid].push_back(c);
+          const std::uint8_t k = nbk[v];
+          if (m > (1.0 + kappa_) * rho || !(k & kNbGas))
+            th_fill_[tid].push_back(c);
+          else if (m < -kappa_ * rho || !(k & kNbFluid) || (!(k & kNbLiquid) && m < kDryFill * rho))
+            th_empty_[tid].push_back(c);
+        }
       }
     }
   return out_total;
