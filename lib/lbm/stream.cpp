@@ -160,6 +160,19 @@ double Lattice<T>::collide_brick_general(int b, double& lim_n, double& lim_e) {
           __builtin_prefetch(mass_.data() + cn);
           __builtin_prefetch(mass_.data() + cn + BX - 1);
           __builtin_prefetch(phi_.data() + cn);
+          // An interface lane of the next row reads the fill and class of its neighbours in the
+          // eight rows around it: prefetched where that row holds interface cells.
+          bool nif = false;
+          for (int v = 0; v < nv; ++v) nif |= flags_[cn + v] == kInterface;
+          if (nif)
+            for (int dk = -1; dk <= 1; ++dk)
+              for (int dj = -1; dj <= 1; ++dj) {
+                const std::int64_t r = cn + dj * sx_ + dk * sx_ * sy_;
+                __builtin_prefetch(phi_.data() + r - 1);
+                __builtin_prefetch(phi_.data() + r + BX);
+                __builtin_prefetch(nbcls_.data() + r - 1);
+                __builtin_prefetch(nbcls_.data() + r + BX);
+              }
         }
       }
       if (rows & (1u << ((j - j0) + BY * (k - k0)))) {
