@@ -492,8 +492,10 @@ template <class T>
 void Lattice<T>::step() {
   fill_ghost_populations(src_);
   // With two arrays the sweep fills each brick's wall links just before the brick (stream.cpp):
-  // the wall slots are then in cache when the pull reads them. In place (AA), other cells'
-  // collisions write wall slots during the sweep, so all links are filled before it.
+  // src_ is not written in the sweep and a link's wall slot is read only by the pull of its
+  // cell, so the slot is written just before the read and is then in cache. In place (AA) all
+  // links are filled before the sweep, as they were first written (the per-brick fill was
+  // checked and measured with two arrays only).
   if (aa_) fill_wall_links();
   // Target forces are a record of the last collision: reset those of the previous one, and
   // this collision writes the cells targeted now.
