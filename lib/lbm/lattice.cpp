@@ -119,6 +119,20 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   refresh_bricks();
   log::info("lbm: ", n_fluid_cells(), " fluid cells (", n_interface_cells(), " interface), ",
             active_.size(), " active bricks, ", bytes_per_cell(), " bytes per stored cell");
+  // The box is stored densely (docs/lbm.md, "Known limitations"): say how much of it can hold
+  // fluid at all (cells that are not walls).
+  std::int64_t open_cells = 0;
+  for (int k = 0; k < nz_; ++k)
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i) {
+        const int t = flags_[index(i, j, k)] & kTypeMask;
+        open_cells += t != kSolid && t != kSlip && t < kMoving0;
+      }
+  const double real = double(nx_) * ny_ * nz_;
+  log::info("lbm: ", open_cells, " of the ", std::int64_t(real), " stored cells can hold fluid (",
+            100.0 * double(open_cells) / real, " %), the others are walls inside the box; ",
+            bytes_per_cell() * real / double(std::max<std::int64_t>(open_cells, 1)),
+            " bytes per cell that can hold fluid");
 }
 
 template <class T>
