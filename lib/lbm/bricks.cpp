@@ -1,6 +1,6 @@
 // Brick bookkeeping of the lattice (lattice.hpp): which bricks are active (hold liquid or
-// interface cells) and fast (brick liquid, halo liquid or no-slip wall), the work units of the step, and the
-// interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
+// interface cells) and fast (brick liquid, halo liquid, interface or no-slip wall), the work
+// units of the step, and the interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
 #include <algorithm>
 #include <cstring>
 
@@ -25,8 +25,9 @@ void Lattice<T>::refresh_bricks() {
           const std::uint8_t f = flags_[index(i, j, k)];
           const bool inner = i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
           if (inner && fluidish(f)) any = true;
-          // Inner cells liquid; halo liquid or a no-slip wall (pre-filled, fill_wall_links).
-          if (f != kLiquid && (inner || !no_slip_wall(f))) all = false;
+          // Inner cells liquid; halo liquid, interface or a no-slip wall (pre-filled,
+          // fill_wall_links): a liquid cell pulls from either without a rule.
+          if (f != kLiquid && (inner || !halo_ok(f))) all = false;
         }
     brick_active_[b] = any;
     brick_fast_[b] = any && all && !(outlet_xmax_ && i1 == nx_);
@@ -87,24 +88,25 @@ std::uint16_t Lattice<T>::interior_rows(int b) const {
   static_assert(BY * BZ <= 16, "row mask is 16 bits");
   const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
   const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
-  // halo_ok[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid or no-slip wall throughout
-  // (walls hold the bounce-back values, fill_wall_links); cells_liquid[k][j]: its cells i0..i1-1
-  // are liquid (a row's own lanes must be).
-  bool halo_ok[BZ + 2][BY + 2], cells_liquid[BZ + 2][BY + 2];
+  // row_ok[k][j]: the row i0-1..i1 at (j0-1+j, k0-1+k) is liquid, interface or no-slip wall
+  // throughout (walls hold the bounce-back values, fill_wall_links; a liquid cell pulls from an
+  // interface cell without a rule); cells_liquid[k][j]: its cells i0..i1-1 are liquid (a row's
+  // own lanes must be).
+  bool row_ok[BZ + 2][BY + 2], cells_liquid[BZ + 2][BY + 2];
   // GCC/Clang vector extension: the 16 cells of a full-width row in one compare (the free-surface
   // update calls this for every general brick each step).
   using Bytes = std::uint8_t __attribute__((vector_size(BX)));
-  auto liquid_or_wall = [](std::uint8_t f) { return f == kLiquid || no_slip_wall(f); };
   for (int k = k0 - 1; k <= k1; ++k)
     for (int j = j0 - 1; j <= j1; ++j) {
       const std::uint8_t* f = flags_.data() + index(i0 - 1, j, k);
-      bool ok = liquid_or_wall(f[0]) && liquid_or_wall(f[i1 - i0 + 1]), liq = true;
+      bool ok = halo_ok(f[0]) && halo_ok(f[i1 - i0 + 1]), liq = true;
       if (i1 - i0 == BX) {
         Bytes x;
         std::memcpy(&x, f + 1, BX);
-        // no_slip_wall: kSolid or kMoving0 .. kMoving0 + 5 (exact flags).
+        // halo_ok: liquid, interface, kSolid or kMoving0 .. kMoving0 + 5 (exact flags).
         const Bytes lq = x == std::uint8_t(kLiquid);
-        const Bytes wl = (x == std::uint8_t(kSolid)) | (Bytes)(x - std::uint8_t(kMoving0) < 6);
+        const Bytes wl = (x == std::uint8_t(kInterface)) | (x == std::uint8_t(kSolid)) |
+                         (Bytes)(x - std::uint8_t(kMoving0) < 6);
         const Bytes bad = ~(lq | wl);
         static_assert(BX == 16, "two 64-bit words per row");
         std::uint64_t a[2], w[2];
@@ -114,11 +116,11 @@ std::uint16_t Lattice<T>::interior_rows(int b) const {
         ok = ok && (w[0] | w[1]) == 0;
       } else {
         for (int i = 1; i <= i1 - i0; ++i) {
-          ok &= liquid_or_wall(f[i]);
+          ok &= halo_ok(f[i]);
           liq &= f[i] == kLiquid;
         }
       }
-      halo_ok[k - k0 + 1][j - j0 + 1] = ok;
+      row_ok[k - k0 + 1][j - j0 + 1] = ok;
       cells_liquid[k - k0 + 1][j - j0 + 1] = liq;
     }
   std::uint16_t m = 0;
@@ -126,7 +128,7 @@ std::uint16_t Lattice<T>::interior_rows(int b) const {
     for (int j = j0; j < j1; ++j) {
       bool ok = cells_liquid[k - k0 + 1][j - j0 + 1];
       for (int dk = 0; dk < 3; ++dk)
-        for (int dj = 0; dj < 3; ++dj) ok &= halo_ok[k - k0 + dk][j - j0 + dj];
+        for (int dj = 0; dj < 3; ++dj) ok &= row_ok[k - k0 + dk][j - j0 + dj];
       if (ok) m |= std::uint16_t(1u << ((j - j0) + BY * (k - k0)));
     }
   return m;

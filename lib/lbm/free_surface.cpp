@@ -95,8 +95,9 @@ void Lattice<T>::free_surface_update() {
     rho_if_[m] = T(r);
     if (!tau_state_.empty()) tau_state_[m] = cp_.tau_max;
   }
-  // A liquid cell m turning interface ends the fast state of the bricks whose cells or halo hold
-  // it (the brick of m and, at a brick face, the neighbouring bricks).
+  // A liquid cell m turning interface, or an interface cell turning gas, ends the fast state of
+  // the bricks whose cells or halo hold it (the brick of m and, at a brick face, the neighbouring
+  // bricks).
   auto unfast_around = [&](std::int64_t m) {
     int ii, jj, kk;
     coords(m, ii, jj, kk);
@@ -156,7 +157,10 @@ void Lattice<T>::free_surface_update() {
   for (int t = 0; t < nt; ++t) {
     for (std::int64_t c : th_fill_[t]) flags_[c] = kLiquid;
     for (std::int64_t c : th_empty_[t])
-      if (flags_[c] & kToGas) flags_[c] = kGas;
+      if (flags_[c] & kToGas) {
+        flags_[c] = kGas;
+        unfast_around(c);  // a fast brick's halo may hold interface cells, not gas
+      }
   }
   for (std::int64_t m : new_iface_) flags_[m] = kInterface;
   // Pool: spread equally over the interface cells that still are interface cells.
@@ -189,9 +193,9 @@ void Lattice<T>::free_surface_update() {
 #pragma omp parallel for schedule(dynamic, 4) if (na2 >= 64)
   for (int a = 0; a < na2; ++a) {
     const int b = active_[a];
-    // A fast brick (liquid, halo liquid or wall) changes only where a liquid cell of it or of its
-    // halo became interface (2c), which cleared its fast flag: the others keep phi = 1, every
-    // row interior and the fast flag. Periodic lattices recompute every brick (the ghost copies
+    // A fast brick (liquid; halo liquid, interface or wall) changes only where a liquid cell of it
+    // or of its halo became interface (2c) or an interface cell of its halo emptied; both
+    // cleared its fast flag: the others keep phi = 1, every row interior and the fast flag. Periodic lattices recompute every brick (the ghost copies
     // of converted cells lie in the halo of bricks at the far face).
     if (brick_fast_[b] && !periodic) continue;
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;

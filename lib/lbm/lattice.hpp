@@ -166,6 +166,9 @@ class Lattice final : public LatticeBase {
   static bool no_slip_wall(std::uint8_t f) {  // exact flag: kNew-marked cells are not walls
     return f == kSolid || (f >= kMoving0 && f < kMoving0 + 6);
   }
+  // A cell a liquid cell may pull from with the plain pull (no boundary rule): liquid, interface
+  // (exact flags) or a no-slip wall (pre-filled, fill_wall_links).
+  static bool halo_ok(std::uint8_t f) { return f == kLiquid || f == kInterface || no_slip_wall(f); }
   bool fluidish(std::uint8_t fl) const {
     const int t = fl & kTypeMask;
     return t == kLiquid || t == kInterface;
