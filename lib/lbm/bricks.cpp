@@ -1,6 +1,7 @@
 // Brick bookkeeping of the lattice (lattice.hpp): which bricks are active (hold liquid or
 // interface cells) and fast (brick liquid, halo liquid, interface or no-slip wall), the work
-// units of the step, and the interior rows of general bricks. Rebuilt at set-up and by the free-surface update.
+// units of the step, and the interior rows of general bricks. Rebuilt at set-up and by the
+// free-surface update.
 #include <algorithm>
 #include <cstring>
 

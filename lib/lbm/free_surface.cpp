@@ -195,8 +195,9 @@ void Lattice<T>::free_surface_update() {
     const int b = active_[a];
     // A fast brick (liquid; halo liquid, interface or wall) changes only where a liquid cell of it
     // or of its halo became interface (2c) or an interface cell of its halo emptied; both
-    // cleared its fast flag: the others keep phi = 1, every row interior and the fast flag. Periodic lattices recompute every brick (the ghost copies
-    // of converted cells lie in the halo of bricks at the far face).
+    // cleared its fast flag: the others keep phi = 1, every row interior and the fast flag.
+    // Periodic lattices recompute every brick (the ghost copies of converted cells lie in the
+    // halo of bricks at the far face).
     if (brick_fast_[b] && !periodic) continue;
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;
     const int i1 = std::min(i0 + BX, nx_), j1 = std::min(j0 + BY, ny_), k1 = std::min(k0 + BZ, nz_);
@@ -217,8 +218,8 @@ void Lattice<T>::free_surface_update() {
             phi_[c] = T(0);
           }
         }
-    // Every row interior <=> the brick is liquid and its halo liquid or no-slip wall (the rows'
-    // stencils cover the halo), which is the fast-path condition.
+    // Every row interior <=> the brick is liquid and its halo liquid, interface or no-slip wall
+    // (the rows' stencils cover the halo), which is the fast-path condition.
     const std::uint16_t rows = any ? interior_rows(b) : std::uint16_t(0);
     std::uint16_t full = 0;
     for (int k = k0; k < k1; ++k)

@@ -6,8 +6,8 @@
 // arrays f[q * n_cells + cell]: two copies with pull streaming, or one with in-place AA
 // streaming where every boundary rule of the scene is local (see loc()). The real cells are grouped into
 // bricks of 16 x 4 x 4; only bricks that hold liquid or interface cells are processed, and a
-// brick whose cells are liquid and whose halo is liquid or no-slip wall (walls hold the
-// bounce-back values, fill_wall_links) takes a branch-free path.
+// brick whose cells are liquid and whose halo is liquid, interface or no-slip wall (walls hold
+// the bounce-back values, fill_wall_links) takes a branch-free path.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -214,8 +214,8 @@ class Lattice final : public LatticeBase {
   std::vector<std::int64_t> ghost_pop_dst_[2], ghost_pop_src_[2];
   std::vector<std::uint8_t> brick_active_, brick_fast_;
   // Per brick, bit (j - j0) + BY (k - k0) set when that x-row is liquid and every cell its
-  // D3Q19 stencil reads is liquid or a no-slip wall (pre-filled, fill_wall_links): such rows of
-  // a general brick take the plain pull (no per-lane checks).
+  // D3Q19 stencil reads is liquid, interface or a no-slip wall (pre-filled, fill_wall_links):
+  // such rows of a general brick take the plain pull (no per-lane checks).
   std::vector<std::uint16_t> brick_rows_;
   // Wall links (halfway bounce-back by pre-filled walls): for each real cell x and direction q
   // whose upstream cell s = x - e_q is a no-slip or moving wall, the population a pull of x
