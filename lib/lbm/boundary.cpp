@@ -37,7 +37,7 @@ void Lattice<T>::build_ghost_pairs() {
       if (a < -1 || a > nx_ || b < -1 || b > ny_ || c < -1 || c > nz_) continue;
       const bool real = a >= 0 && a < nx_ && b >= 0 && b < ny_ && c >= 0 && c < nz_;
       const int t = flags_[canon(index(a, b, c))] & kTypeMask;
-      if (!real && t != kSolid && t != kSlip && t < kMoving0) continue;
+      if (!real && !wall_type(t)) continue;
       if (!aa_) {
         ghost_pop_dst_[0].push_back(q * n_ + ghost_dst_[p]);
         ghost_pop_src_[0].push_back(q * n_ + ghost_src_[p]);

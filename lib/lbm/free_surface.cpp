@@ -106,7 +106,7 @@ void Lattice<T>::free_surface_update() {
         for (int di = -1; di <= 1; ++di) {
           const int i = ii + di, j = jj + dj, k = kk + dk;
           if (i < 0 || i >= nx_ || j < 0 || j >= ny_ || k < 0 || k >= nz_) continue;
-          brick_fast_[(i / BX) + nbx_ * ((j / BY) + nby_ * (k / BZ))] = 0;
+          brick_fast_[brick_of(i, j, k)] = 0;
         }
   };
   // 2c. Emptied cells: liquid neighbours -> interface with their full mass.
@@ -183,7 +183,7 @@ void Lattice<T>::free_surface_update() {
   for (std::int64_t m : new_iface_) {
     int ii, jj, kk;
     coords(m, ii, jj, kk);
-    brick_active_[(ii / BX) + nbx_ * ((jj / BY) + nby_ * (kk / BZ))] = 1;
+    brick_active_[brick_of(ii, jj, kk)] = 1;
   }
   const int nb = nbx_ * nby_ * nbz_;
   active_.clear();

@@ -125,8 +125,7 @@ Lattice<T>::Lattice(const FluidConfig& cfg, const Converter& conv)
   for (int k = 0; k < nz_; ++k)
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
-        const int t = flags_[index(i, j, k)] & kTypeMask;
-        open_cells += t != kSolid && t != kSlip && t < kMoving0;
+        open_cells += !wall_type(flags_[index(i, j, k)] & kTypeMask);
       }
   const double real = double(nx_) * ny_ * nz_;
   log::info("lbm: ", open_cells, " of the ", std::int64_t(real), " stored cells can hold fluid (",

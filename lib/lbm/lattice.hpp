@@ -4,8 +4,8 @@
 //
 // Layout: the bounding box of the domain is stored densely with one ghost layer, structure of
 // arrays f[q * n_cells + cell]: two copies with pull streaming, or one with in-place AA
-// streaming where every boundary rule of the scene is local (see loc()). The real cells are grouped into
-// bricks of 16 x 4 x 4; only bricks that hold liquid or interface cells are processed, and a
+// streaming where every boundary rule of the scene is local (see loc()). The real cells are
+// grouped into bricks of 16 x 4 x 4; only bricks that hold liquid or interface cells are processed, and a
 // brick whose cells are liquid and whose halo is liquid, interface or no-slip wall (walls hold
 // the bounce-back values, fill_wall_links) takes a branch-free path.
 #pragma once
@@ -140,7 +140,7 @@ class Lattice final : public LatticeBase {
   // stream.cpp; returns the mass it let out, adds film-limited cells and their kinetic energy
   double collide_brick_general(int b, double& lim_n, double& lim_e);
   void collide_row_pull(std::int64_t c0, int nv);  // stream.cpp: one interior row, plain pull
-  std::uint16_t interior_rows(int b) const;   // bricks.cpp: rows of b, liquid, stencil liquid or wall
+  std::uint16_t interior_rows(int b) const;   // bricks.cpp: liquid rows of b, stencil halo_ok
   void refresh_interior_rows();               // bricks.cpp: brick_rows_ of the active bricks
   void free_surface_update();                 // free_surface.cpp
   std::int64_t canon(std::int64_t c) const;   // ghost -> real cell through periodic faces
@@ -163,6 +163,11 @@ class Lattice final : public LatticeBase {
     return T(6.0 * d3q19::w[q] *
              (d3q19::ex[q] * uw.x() + d3q19::ey[q] * uw.y() + d3q19::ez[q] * uw.z()));
   }
+  static bool wall_type(int t) {  // t = flag & kTypeMask: a cell that never holds fluid
+    return t == kSolid || t == kSlip || t >= kMoving0;
+  }
+  // Brick of the real cell (i, j, k).
+  int brick_of(int i, int j, int k) const { return i / BX + nbx_ * (j / BY + nby_ * (k / BZ)); }
   static bool no_slip_wall(std::uint8_t f) {  // exact flag: kNew-marked cells are not walls
     return f == kSolid || (f >= kMoving0 && f < kMoving0 + 6);
   }
@@ -221,12 +226,11 @@ class Lattice final : public LatticeBase {
   // whose upstream cell s = x - e_q is a no-slip or moving wall, the population a pull of x
   // reads from s, post(s, q), is set to the bounce-back value post(x, qbar) (+ the moving-wall
   // term), where x is liquid: with two arrays by the sweep just before the brick of x, in place
-  // before the sweep. Rows and bricks beside walls then
-  // take the plain pull. Grouped by the brick of x (wall_start_), so only active bricks' links
-  // are visited.
+  // before the sweep. Rows and bricks beside walls then take the plain pull. Grouped by the brick
+  // of x (wall_start_), so only active bricks' links are visited.
   // post offsets; [0]: two arrays, or AA before an even step; [1]: AA before an odd step
   std::vector<std::int64_t> wall_dst_[2], wall_src_[2];
-  std::vector<std::int64_t> wall_x_;               // the liquid cell x of each link
+  std::vector<std::int64_t> wall_x_;               // the cell x of each link (filled if liquid)
   std::vector<T> wall_add_;                        // moving-wall term (0 for a resting wall)
   std::vector<std::uint8_t> wall_moving_;
   std::vector<std::int32_t> wall_start_;           // CSR over bricks

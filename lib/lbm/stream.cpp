@@ -26,12 +26,21 @@ void Lattice<T>::stream_collide() {
   const int na = int(active_.size()), nu = int(units_.size());
   double out = 0.0, lim_n = 0.0, lim_e = 0.0;
   const bool walls = !wall_x_.empty();
-  if (free_surface_)  // the collision of each interface cell lists it and its conversion
+  if (free_surface_) {  // the collision of each interface cell lists it and its conversion
+    // One list per thread of this sweep (sized at set-up; grown here only if the caller raised
+    // the thread count since).
+    const std::size_t nt = std::size_t(omp_get_max_threads());
+    if (th_fill_.size() < nt) {
+      th_fill_.resize(nt);
+      th_empty_.resize(nt);
+      th_iface_.resize(nt);
+    }
     for (std::size_t t = 0; t < th_fill_.size(); ++t) {
       th_fill_[t].clear();
       th_empty_[t].clear();
       th_iface_[t].clear();
     }
+  }
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int u = 0; u < nu; ++u) {
     const int a0 = units_[u][0], cnt = units_[u][1], ny = units_[u][2];
