@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/fpenv.hpp"
 #include "core/log.hpp"
 
 namespace {
@@ -13,6 +14,8 @@ void on_signal(int) { bd::request_interrupt(); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before the first OpenMP region, so that every solver thread inherits the mode.
+  bd::core::flush_subnormals();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

@@ -17,7 +17,8 @@ foreach(label unit verification regression long)
       continue()
     endif()
     set(exe test_${label}_${mod})
-    add_executable(${exe} ${srcs})
+    # support/fpenv.cpp: every test runs in the floating-point mode of the tool (core/fpenv.hpp).
+    add_executable(${exe} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/fpenv.cpp)
     target_link_libraries(${exe} PRIVATE bd_${mod} GTest::gtest_main)
     target_compile_definitions(${exe} PRIVATE
       BD_SOURCE_DIR="${BD_SOURCE_DIR}" BD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,5 +1,6 @@
 add_library(bd_core
   error.cpp
+  fpenv.cpp
   log.cpp
   progress.cpp
   timer.cpp

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/error.hpp"
+#include "core/fpenv.hpp"
 #include "core/log.hpp"
 #include "core/progress.hpp"
 #include "core/timer.hpp"
@@ -52,4 +55,25 @@ TEST(Progress, LineShowsFractionAndTimes) {
   const std::string s = p.line(5.0, 42.0);
   EXPECT_NE(s.find("25.0%"), std::string::npos);
   EXPECT_NE(s.find("42 MLUPS"), std::string::npos);
+}
+
+// The tool's floating-point mode (core/fpenv.hpp): subnormal results flush to zero and
+// subnormal inputs read as zero on every thread of a two-thread team. Reference: IEEE 754
+// gradual underflow gives 1e-308 * 1e-10 = 1e-318 (subnormal) and denorm_min * 1 = denorm_min,
+// so without the mode both checks below fail.
+TEST(FloatEnv, SubnormalsFlushToZeroOnEveryThread) {
+  ASSERT_TRUE(bd::core::flush_subnormals());
+  int flushed = 0, threads = 0;
+#pragma omp parallel num_threads(2) reduction(+ : flushed, threads)
+  {
+    volatile double small = 1e-308, scale = 1e-10, sub = std::numeric_limits<double>::denorm_min();
+    volatile double product = small * scale;  // subnormal result
+    volatile double read = sub * 1.0;         // subnormal input
+    volatile float fsmall = 1e-38f, fscale = 1e-3f;
+    volatile float fproduct = fsmall * fscale;
+    flushed += (product == 0.0 && read == 0.0 && fproduct == 0.0f && bd::core::flushing_subnormals()) ? 1 : 0;
+    threads += 1;
+  }
+  EXPECT_EQ(flushed, threads);
+  EXPECT_EQ(threads, 2);
 }
