@@ -14,7 +14,12 @@ option(BD_BUILD_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(BD_NATIVE)
-  add_compile_options(-march=native)
+  # -mprefer-vector-width=512: GCC 12 tunes AVX-512 Intel cores for 256-bit vectors; the shell's
+  # element kernel (8 elements in one 512-bit lane set) and the fluid rows (16 floats) run in
+  # whole 512-bit registers with it. No effect on cores without AVX-512. Measured (Xeon with
+  # AVX-512, 14 Dec, docs/shell.md "512-bit vectors"): coupled shell section -23 %, results
+  # byte-identical.
+  add_compile_options(-march=native -mprefer-vector-width=512)
 endif()
 
 find_package(OpenMP REQUIRED)
