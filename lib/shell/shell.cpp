@@ -3,17 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 #include "core/log.hpp"
 
 namespace bd::shell {
 
 namespace {
-// OpenMP only pays above these sizes. On this shared 2-core machine (load ~12 while measured) a
-// fork-join with a descheduled thread costs far more than the work: 2 threads took 30 ms per
-// force evaluation of the 128-element bench mesh against 35 us on one, and 8.8 ms against 1.6 ms
-// at 2178 elements, so every realistic barrier mesh runs its loops on one thread.
-constexpr int kParallelElements = 10000;
+// OpenMP only pays above these sizes. The element loop of a force evaluation: on a quiet 2-core
+// Xeon (14 Dec) two threads take the coupled paper net's 675 elements from 53 to 47 us per
+// explicit step (bench coupled, docs/shell.md "Two threads"); on a loaded machine a fork-join
+// with a descheduled thread costs far more than the work (load ~12: 30 ms per force evaluation
+// of a 128-element mesh against 35 us on one thread), which is why runs on a shared machine
+// should ask for --threads 1. One thread never enters an OpenMP region here.
+constexpr int kParallelElements = 512;
 constexpr int kParallelNodes = 20000;
 
 void validate(const ShellConfig& c) {
@@ -204,13 +208,19 @@ void Shell::internal_forces(const double* x, const double* y, const double* z, d
     fcx_[c] = sx; fcy_[c] = sy; fcz_[c] = sz;
   };
   double um = 0, ub = 0, ur = 0;
-  // Threads only pay on very large meshes (kParallelElements); below, no OpenMP region at all
-  // (an if(false) region still costs a runtime call per loop).
-  if (ne >= kParallelElements) {
-#pragma omp parallel for schedule(static) reduction(+ : um, ub, ur)
-    for (int bch = 0; bch < nb; ++bch) batch(bch, um, ub, ur);
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) gather(c);
+  // Below kParallelElements (or on one thread) no OpenMP region at all (an if(false) region
+  // still costs a runtime call per loop).
+  // Threads from kParallelElements on; one region for both loops (one fork-join per call). The
+  // forces are the same for any thread count (each batch and each control-point sum is one
+  // thread's); the energy sums are a reduction, so their last bits follow the thread count.
+  if (ne >= kParallelElements && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) reduction(+ : um, ub, ur)
+      for (int bch = 0; bch < nb; ++bch) batch(bch, um, ub, ur);
+#pragma omp for schedule(static) nowait
+      for (int c = 0; c < nc; ++c) gather(c);
+    }
   } else {
     for (int bch = 0; bch < nb; ++bch) batch(bch, um, ub, ur);
     for (int c = 0; c < nc; ++c) gather(c);
