@@ -174,14 +174,33 @@ void System::initialise() {
 }
 
 void System::compute_splits() {
-  // Rows weighted by (listed pairs + 1) so that every thread gets about the same pair work.
+  // Rows weighted by their work: every listed pair costs a distance test, a pair in contact at
+  // the time of the build about kContactCost more (the contact law, two square roots, the
+  // tangential spring), every grain one unit (its wall tests are split by index, not here).
+  // Weighting by listed pairs alone left a quarter of the two-thread chute in barrier waits
+  // (the dilute front lists pairs that are not in contact; docs/dem.md).
+  constexpr double kContactCost = 4.0;
   const int n = static_cast<int>(g_.size());
   split_.assign(n_threads_ + 1, n);
   split_[0] = 0;
-  const double total = static_cast<double>(nl_.row[n]) + n;
+  if (n_threads_ == 1) return;
+  row_work_.resize(n + 1);
+  row_work_[0] = 0.0;
+  const Vec3* x = g_.x.data();
+  const double* r = g_.r.data();
+  for (int i = 0; i < n; ++i) {
+    int contacts = 0;
+    for (int k = nl_.row[i]; k < nl_.row[i + 1]; ++k) {
+      const int j = nl_.col[k];
+      const double rs = r[i] + r[j];
+      contacts += (x[j] - x[i]).squaredNorm() < rs * rs ? 1 : 0;
+    }
+    row_work_[i + 1] = row_work_[i] + 1.0 + (nl_.row[i + 1] - nl_.row[i]) + kContactCost * contacts;
+  }
+  const double total = row_work_[n];
   int t = 1;
   for (int i = 0; i < n && t < n_threads_; ++i) {
-    const double done = static_cast<double>(nl_.row[i + 1]) + (i + 1);
+    const double done = row_work_[i + 1];
     while (t < n_threads_ && done >= total * t / n_threads_) split_[t++] = i + 1;
   }
 }

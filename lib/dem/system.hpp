@@ -145,6 +145,7 @@ class System {
   std::vector<double> thr_step2_;  // per-thread largest (|v| dt / r)^2 of this step
   std::vector<long> thr_step_i_;   // and the grain that has it
   std::vector<int> split_;         // balanced row ranges of the pair loop, one per thread
+  std::vector<double> row_work_;   // prefix sums of the estimated pair work per row (compute_splits)
   // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
   // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.
   std::vector<double> inv_m3_, inv_I3_;
