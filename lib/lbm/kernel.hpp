@@ -178,6 +178,9 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
   using namespace d3q19;
   T rho[V], ux[V], uy[V], uz[V], wp[V], wm[V], uF[V], uu[V], Fx[V], Fy[V], Fz[V];
   T neq[Q][V];
+  // Moments, forces and velocities in separate lane loops without conditionals inside: GCC 12
+  // left the single loop with the optional force and target reads scalar (docs/lbm.md, "Rows
+  // with velocity targets"). Per lane the operations and their order are those of one loop.
 #pragma omp simd
   for (int v = 0; v < V; ++v) {
     T d = 0, jx = 0, jy = 0, jz = 0;
@@ -187,16 +190,37 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       jy += T(ey[q]) * f[q][v];
       jz += T(ez[q]) * f[q][v];
     }
-    const T r = T(1) + d;
-    rho[v] = r;
-    Fx[v] = r * gx + (fe ? fe[3 * v] : T(0));
-    Fy[v] = r * gy + (fe ? fe[3 * v + 1] : T(0));
-    Fz[v] = r * gz + (fe ? fe[3 * v + 2] : T(0));
-    const T inv = T(1) / r;
-    ux[v] = (jx + T(0.5) * Fx[v]) * inv;
-    uy[v] = (jy + T(0.5) * Fy[v]) * inv;
-    uz[v] = (jz + T(0.5) * Fz[v]) * inv;
-    if (tg) {
+    rho[v] = T(1) + d;
+    ux[v] = jx;  // momentum until the velocity loop below
+    uy[v] = jy;
+    uz[v] = jz;
+  }
+  if (fe) {
+#pragma omp simd
+    for (int v = 0; v < V; ++v) {
+      Fx[v] = rho[v] * gx + fe[3 * v];
+      Fy[v] = rho[v] * gy + fe[3 * v + 1];
+      Fz[v] = rho[v] * gz + fe[3 * v + 2];
+    }
+  } else {
+#pragma omp simd
+    for (int v = 0; v < V; ++v) {
+      Fx[v] = rho[v] * gx + T(0);
+      Fy[v] = rho[v] * gy + T(0);
+      Fz[v] = rho[v] * gz + T(0);
+    }
+  }
+#pragma omp simd
+  for (int v = 0; v < V; ++v) {
+    const T inv = T(1) / rho[v];
+    ux[v] = (ux[v] + T(0.5) * Fx[v]) * inv;
+    uy[v] = (uy[v] + T(0.5) * Fy[v]) * inv;
+    uz[v] = (uz[v] + T(0.5) * Fz[v]) * inv;
+  }
+  if (tg) {
+#pragma omp simd
+    for (int v = 0; v < V; ++v) {
+      const T r = rho[v], inv = T(1) / r;
       const T wt = tg[4 * v + 3];
       const T tx = wt * r * (tg[4 * v] - ux[v]);
       const T ty = wt * r * (tg[4 * v + 1] - uy[v]);
@@ -211,6 +235,9 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       uy[v] += T(0.5) * ty * inv;
       uz[v] += T(0.5) * tz * inv;
     }
+  }
+#pragma omp simd
+  for (int v = 0; v < V; ++v) {
     uu[v] = ux[v] * ux[v] + uy[v] * uy[v] + uz[v] * uz[v];
     uF[v] = ux[v] * Fx[v] + uy[v] * Fy[v] + uz[v] * Fz[v];
   }
