@@ -18,7 +18,10 @@ REPEATS=${2:-3}
 BD_BIN=${BD_BIN:-$REPO/build/app/barrierdesign}
 PEER_DIR=${PEER_DIR:-$REPO/../shared/peers/dem}
 INTEGRATORS=${INTEGRATORS:-"gear verlet"}
-command -v liggghts >/dev/null || { echo "liggghts not found (apt-get install liggghts)"; exit 2; }
+# Debian 12: installing liggghts removes libvtk9-dev (its python3-paraview conflicts with
+# python3-vtk9), so build barrierdesign first; afterwards `apt-get remove python3-paraview
+# liggghts && apt-get install libvtk9-dev` restores the build dependencies.
+command -v liggghts >/dev/null || { echo "liggghts not found (apt-get install liggghts; note: it removes libvtk9-dev)"; exit 2; }
 [ -x "$BD_BIN" ] || { echo "barrierdesign not found at $BD_BIN (set BD_BIN)"; exit 2; }
 [ -f "$PEER_DIR/chute.in" ] || { echo "peer inputs not found in $PEER_DIR (set PEER_DIR)"; exit 2; }
 PEER_DIR=$(cd "$PEER_DIR" && pwd)  # absolute: the runs below happen in a scratch folder
