@@ -4,7 +4,7 @@
 // many x86 cores: an arithmetic operation with a subnormal operand or result costs tens to
 // hundreds of cycles instead of a few. The Gear predictor-corrector's higher time derivatives
 // decay geometrically through the subnormal range for every grain in free flight or at rest,
-// and on an Intel Xeon of this project's machines that made the DEM step 2.4x (coupled case) to
+// and on an Intel Xeon of this project's machines that made the DEM step 2.25x (coupled case) to
 // 3.9x (LIGGGHTS chute) slower (docs/dem.md, "Subnormal numbers"). The tool therefore runs with
 // flush-to-zero (results that would be subnormal become 0) and denormals-are-zero (subnormal
 // inputs read as 0) on every solver thread. Nothing the tool computes is physically meaningful
