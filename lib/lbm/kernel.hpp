@@ -253,6 +253,10 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
   if (p.kind == RheoKind::newtonian && p.smag == T(0) && !smag) {
     for (int v = 0; v < V; ++v) wp[v] = p.omega_base;
   } else {
+    // Strain-rate magnitude, base relaxation time by rheology, Smagorinsky: one lane loop each,
+    // with the optional arrays read outside them (as the moments above: GCC 12 left the single
+    // loop with its conditional reads and rheology branches scalar). Same operations per lane.
+    T P[V], tau0[V], sm[V];
 #pragma omp simd
     for (int v = 0; v < V; ++v) {
       T xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
@@ -275,24 +279,40 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       xx -= tr;
       yy -= tr;
       zz -= tr;
-      const T P = std::sqrt(T(0.5) * (xx * xx + yy * yy + zz * zz) + xy * xy + xz * xz + yz * yz);
-      T tau0;
-      if (p.kind == RheoKind::newtonian) {
-        tau0 = T(1) / p.omega_base;
-      } else if (p.kind == RheoKind::bingham_capped) {
-        const T told = tau_state ? tau_state[v] : p.tau_max;
-        T tau = P > T(0) ? p.tau_pl + p.sigma_y * told / P : p.tau_max;
-        tau0 = tau < p.tau_max ? tau : p.tau_max;
-      } else {
-        tau0 = P > p.sigma_y ? p.tau_pl * P / (P - p.sigma_y) : p.tau_max;
-      }
-      // Smagorinsky: tau = tau0 + 3 C_s^2 gamma_dot with gamma_dot = P / (rho c_s^2 tau) of the
-      // total tau, i.e. tau^2 - tau0 tau - 9 C_s^2 P / rho = 0 (Hou et al. 1996, Eq. 15 form).
-      const T sm = smag ? smag[v] : p.smag;
-      const T tau = sm > T(0) ? T(0.5) * (tau0 + std::sqrt(tau0 * tau0 + sm * P / rho[v])) : tau0;
-      if (p.kind == RheoKind::bingham_capped && tau_state) tau_state[v] = tau;
-      wp[v] = T(1) / tau;
+      P[v] = std::sqrt(T(0.5) * (xx * xx + yy * yy + zz * zz) + xy * xy + xz * xz + yz * yz);
     }
+    if (p.kind == RheoKind::newtonian) {
+      for (int v = 0; v < V; ++v) tau0[v] = T(1) / p.omega_base;
+    } else if (p.kind == RheoKind::bingham_capped) {
+      if (tau_state)
+        for (int v = 0; v < V; ++v) tau0[v] = tau_state[v];  // the previous tau, as told below
+      else
+        for (int v = 0; v < V; ++v) tau0[v] = p.tau_max;
+#pragma omp simd
+      for (int v = 0; v < V; ++v) {
+        const T told = tau0[v];
+        const T tau = P[v] > T(0) ? p.tau_pl + p.sigma_y * told / P[v] : p.tau_max;
+        tau0[v] = tau < p.tau_max ? tau : p.tau_max;
+      }
+    } else {
+#pragma omp simd
+      for (int v = 0; v < V; ++v) tau0[v] = P[v] > p.sigma_y ? p.tau_pl * P[v] / (P[v] - p.sigma_y) : p.tau_max;
+    }
+    // Smagorinsky: tau = tau0 + 3 C_s^2 gamma_dot with gamma_dot = P / (rho c_s^2 tau) of the
+    // total tau, i.e. tau^2 - tau0 tau - 9 C_s^2 P / rho = 0 (Hou et al. 1996, Eq. 15 form).
+    if (smag)
+      for (int v = 0; v < V; ++v) sm[v] = smag[v];
+    else
+      for (int v = 0; v < V; ++v) sm[v] = p.smag;
+    T tau[V];
+#pragma omp simd
+    for (int v = 0; v < V; ++v) {
+      const T t0 = tau0[v];
+      tau[v] = sm[v] > T(0) ? T(0.5) * (t0 + std::sqrt(t0 * t0 + sm[v] * P[v] / rho[v])) : t0;
+      wp[v] = T(1) / tau[v];
+    }
+    if (p.kind == RheoKind::bingham_capped && tau_state)
+      for (int v = 0; v < V; ++v) tau_state[v] = tau[v];
   }
   if (tov)
     for (int v = 0; v < V; ++v)
