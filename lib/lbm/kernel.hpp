@@ -203,6 +203,7 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       Fz[v] = rho[v] * gz + fe[3 * v + 2];
     }
   } else {
+    // + 0 as the one-loop form added it (it turns a -0 product into +0): bit for bit the same.
 #pragma omp simd
     for (int v = 0; v < V; ++v) {
       Fx[v] = rho[v] * gx + T(0);
@@ -285,7 +286,7 @@ inline void collide_row(T (&f)[d3q19::Q][V], T gx, T gy, T gz, const CollisionPa
       for (int v = 0; v < V; ++v) tau0[v] = T(1) / p.omega_base;
     } else if (p.kind == RheoKind::bingham_capped) {
       if (tau_state)
-        for (int v = 0; v < V; ++v) tau0[v] = tau_state[v];  // the previous tau, as told below
+        for (int v = 0; v < V; ++v) tau0[v] = tau_state[v];  // the previous step's tau (told)
       else
         for (int v = 0; v < V; ++v) tau0[v] = p.tau_max;
 #pragma omp simd

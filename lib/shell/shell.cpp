@@ -208,11 +208,11 @@ void Shell::internal_forces(const double* x, const double* y, const double* z, d
     fcx_[c] = sx; fcy_[c] = sy; fcz_[c] = sz;
   };
   double um = 0, ub = 0, ur = 0;
-  // Below kParallelElements (or on one thread) no OpenMP region at all (an if(false) region
-  // still costs a runtime call per loop).
-  // Threads from kParallelElements on; one region for both loops (one fork-join per call). The
-  // forces are the same for any thread count (each batch and each control-point sum is one
-  // thread's); the energy sums are a reduction, so their last bits follow the thread count.
+  // From kParallelElements on, with more than one thread: one region for both loops (one
+  // fork-join per call). The forces are the same for any thread count (each batch and each
+  // control-point sum is one thread's); the energy sums are a reduction, so their last bits
+  // follow the thread count. Otherwise no OpenMP region at all (an if(false) region still costs a
+  // runtime call per loop).
   if (ne >= kParallelElements && omp_get_max_threads() > 1) {
 #pragma omp parallel
     {
