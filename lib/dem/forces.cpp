@@ -37,16 +37,18 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
   const int nw = static_cast<int>(walls_.size());
 
   // thread 0 accumulates straight into g.f / g.t (smaller working set), the others into their
-  // own buffers; nobody reads g.f / g.t during the contact phase.
+  // own buffers; nobody reads g.f / g.t during the contact phase. Each thread writes only grains
+  // [split_[tid], acc_end_[tid]) (its rows and their partners j > i), so it zeroes only those:
+  // the reduction reads no other entry of its buffer.
+  const long own_begin = split_[tid], own_end = split_[tid + 1];
   Vec3* __restrict F = tid == 0 ? g_.f.data() : fbuf_[tid].data();
   Vec3* __restrict T = tid == 0 ? g_.t.data() : tbuf_[tid].data();
-  std::fill(F, F + n, Vec3::Zero());
-  std::fill(T, T + n, Vec3::Zero());
+  std::fill(F + own_begin, F + acc_end_[tid], Vec3::Zero());
+  std::fill(T + own_begin, T + acc_end_[tid], Vec3::Zero());
   double maxov = 0.0;
   long ncont = 0;
   // grain-grain: each thread owns a balanced block of rows; partners j go to its own buffer.
-  const long i_begin = split_[tid], i_end = split_[tid + 1];
-  for (long i = i_begin; i < i_end; ++i) {
+  for (long i = own_begin; i < own_end; ++i) {
     const int k0 = row[i], k1 = row[i + 1];
     if (k0 == k1) continue;
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
@@ -96,11 +98,10 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     F[i] += Fi;
     T[i] += Ti;
   }
-  // grain-wall: R* = r, m* = m (rigid, immobile wall); one pass over the grains.
+  // grain-wall: R* = r, m* = m (rigid, immobile wall); one pass over the thread's own grains.
   const Wall* __restrict walls = walls_.data();
   Vec3* __restrict wsp_all = wall_spring_.data();
-#pragma omp for schedule(static) nowait
-  for (long i = 0; i < n; ++i) {
+  for (long i = own_begin; i < own_end; ++i) {
     if (!act[i] || nw == 0) continue;
     const double ri = r[i];
     const Vec3 xi = x[i];
@@ -154,18 +155,25 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     F[i] += Fw;
     T[i] += Tw;
   }
-  thr_max_ov_[tid] = maxov;
-  thr_contacts_[tid] = ncont;
+  thr_[tid].max_ov = maxov;
+  thr_[tid].contacts = ncont;
 #pragma omp barrier
-  // reduction over the thread buffers, gravity, external forces; then the integrator's finish
+  // reduction over the thread buffers, gravity, external forces; then the integrator's finish.
+  // Each thread reduces and finishes its own grains, so no barrier is needed between the two.
+  // A buffer entry outside [split_[q], acc_end_[q]) was not written this step and is skipped
+  // (it would add +0; g.f there still holds the last total and stands for 0).
   const Vec3 gvec = cfg_.gravity_m_s2;
   Grains& g = g_;
   const double k0 = gear_k_[0], k1 = gear_k_[1], k3 = gear_k_[3], k4 = gear_k_[4], k5 = gear_k_[5];
   const double q0 = gear_q_[0], q2 = gear_q_[1], q3 = gear_q_[2], hh = kick_h_;
-#pragma omp for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    Vec3 f = g.f[i] + g.m[i] * gvec + g.f_ext[i], t = g.t[i] + g.t_ext[i];
-    for (int q = 1; q < nthr; ++q) {
+  const int* __restrict acc_end = acc_end_.data();
+  const int* __restrict split = split_.data();
+  for (long i = own_begin; i < own_end; ++i) {
+    const bool base = i < acc_end[0];
+    Vec3 f = (base ? g.f[i] : Vec3::Zero()) + g.m[i] * gvec + g.f_ext[i];
+    Vec3 t = (base ? g.t[i] : Vec3::Zero()) + g.t_ext[i];
+    for (int q = 1; q <= tid; ++q) {
+      if (i < split[q] || i >= acc_end[q]) continue;
       f += fbuf_[q][i];
       t += tbuf_[q][i];
     }
@@ -176,9 +184,10 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     g.w[i] += (hh * g.inv_I[i]) * t;
   }
   if (fin == Finish::gear_correct) {
-    // Gear corrector as one flat loop over the 3n components (after the reduction's barrier);
-    // removed grains have 1/m = 1/I = 0 here and zero derivatives, so they do not move.
-    const long n3 = 3 * n;
+    // Gear corrector as one flat loop over the 3 components of the thread's own grains (reduced
+    // just above by the same thread); removed grains have 1/m = 1/I = 0 here and zero
+    // derivatives, so they do not move.
+    const long k_begin = 3 * own_begin, k_end = 3 * own_end;
     const double* __restrict FF = g.f.data()->data();
     const double* __restrict TT = g.t.data()->data();
     const double* __restrict IM = inv_m3_.data();
@@ -193,8 +202,8 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     double* __restrict AL = g.wd.data()->data();
     double* __restrict B2 = g.w2.data()->data();
     double* __restrict B3 = g.w3.data()->data();
-#pragma omp for simd schedule(static) nowait
-    for (long k = 0; k < n3; ++k) {
+#pragma omp simd
+    for (long k = k_begin; k < k_end; ++k) {
       const double da = FF[k] * IM[k] - A[k];
       X[k] += k0 * da;
       V[k] += k1 * da;
@@ -222,8 +231,8 @@ void System::force_region_dispatch(double dt, int tid, int nthr, Finish fin) {
 bool System::rebuild_in_region(int nthr) {
   double worst = 0.0;
   for (int q = 0; q < nthr; ++q) {
-    if (thr_bad_[q] >= 0) return false;
-    worst = std::max(worst, thr_disp2_[q]);
+    if (thr_[q].bad >= 0) return false;
+    worst = std::max(worst, thr_[q].disp2);
   }
   // Every thread takes the same decision: force_rebuild_ is only reset after the region.
   const bool rb = force_rebuild_ || worst > 0.25 * skin_m_ * skin_m_;
@@ -240,17 +249,17 @@ bool System::rebuild_in_region(int nthr) {
 void System::post_force_checks(double dt) {
   force_rebuild_ = false;
   for (int q = 0; q < n_threads_; ++q)
-    if (thr_bad_[q] >= 0)
-      throw NumericalError("dem", "non-finite position of grain " + std::to_string(thr_bad_[q]) + " at t = " +
+    if (thr_[q].bad >= 0)
+      throw NumericalError("dem", "non-finite position of grain " + std::to_string(thr_[q].bad) + " at t = " +
                                       std::to_string(t_s_) + " s");
   // Travel per step (the grains' CFL number): the velocity of the predictor (Gear) or of the
   // half kick (Verlet) times dt, against the radius.
   double step2 = 0.0;
   long step_i = -1;
   for (int q = 0; q < n_threads_; ++q)
-    if (thr_step2_[q] > step2) {
-      step2 = thr_step2_[q];
-      step_i = thr_step_i_[q];
+    if (thr_[q].step2 > step2) {
+      step2 = thr_[q].step2;
+      step_i = thr_[q].step_i;
     }
   const double lim = cfg_.step_travel_limit;
   if (!(step2 <= lim * lim)) {
@@ -265,8 +274,8 @@ void System::post_force_checks(double dt) {
   double maxov = 0.0;
   long nc = 0;
   for (int q = 0; q < n_threads_; ++q) {
-    maxov = std::max(maxov, thr_max_ov_[q]);
-    nc += thr_contacts_[q];
+    maxov = std::max(maxov, thr_[q].max_ov);
+    nc += thr_[q].contacts;
   }
   diag_.max_overlap_over_radius = maxov;
   diag_.max_overlap_seen = std::max(diag_.max_overlap_seen, maxov);
@@ -280,8 +289,10 @@ void System::post_force_checks(double dt) {
 void System::compute_forces(double dt_s) {
   if (!initialised_) initialise();
   const int nthr = n_threads_;
-  std::fill(thr_bad_.begin(), thr_bad_.end(), -1);
-  std::fill(thr_step2_.begin(), thr_step2_.end(), 0.0);
+  for (ThreadStats& ts : thr_) {
+    ts.bad = -1;
+    ts.step2 = 0.0;
+  }
   if (force_rebuild_) {
     nl_.build(g_.x, g_.r, g_.active, skin_m_);
     compute_splits();

@@ -1,5 +1,6 @@
 // Time integrators, each one OpenMP parallel region per step (predict or kick-drift, neighbour
-// check, forces, reduction fused with the correction or second kick: three barriers a step).
+// check, forces, reduction fused with the correction or second kick: two barriers and the
+// region's end a step, one more when the list is rebuilt).
 // Gear predictor-corrector (Gear 1971, ref. [27] of the paper; Allen & Tildesley 1987, App. E):
 // 6 values (5th order) for translation with corrector coefficients 3/16, 251/360, 1, 11/18, 1/6,
 // 1/60; 4 values for the first-order rotation equation with 3/8, 1, 3/4, 1/6. Derivatives are
@@ -48,9 +49,12 @@ void System::gear_step(double dt) {
     double worst = 0.0, step2 = 0.0;
     long bad = -1, step_i = -1;
     // predictor: Taylor expansion of every stored derivative, as flat double loops over the
-    // 3n components (removed grains have all derivatives zero and stay put). `simd`: without it
-    // GCC 12 does not vectorise this loop inside the outlined parallel region.
-    const long n3 = 3 * n;
+    // 3 components of the thread's own grains (removed grains have all derivatives zero and stay
+    // put). `simd`: without it GCC 12 does not vectorise this loop inside the outlined parallel
+    // region. Each thread predicts, checks, reduces and corrects the grains of its pair-loop rows
+    // (split_), so their state stays in its core's cache (docs/dem.md, "Two threads").
+    const long own_begin = split_[tid], own_end = split_[tid + 1];
+    const long k_begin = 3 * own_begin, k_end = 3 * own_end;
     double* __restrict X = g.x.data()->data();
     double* __restrict V = g.v.data()->data();
     double* __restrict A = g.a.data()->data();
@@ -61,8 +65,8 @@ void System::gear_step(double dt) {
     double* __restrict AL = g.wd.data()->data();
     double* __restrict B2 = g.w2.data()->data();
     const double* __restrict B3 = g.w3.data()->data();
-#pragma omp for simd schedule(static) nowait
-    for (long k = 0; k < n3; ++k) {
+#pragma omp simd
+    for (long k = k_begin; k < k_end; ++k) {
       const double a = A[k], b = B[k], c = C[k], d = D[k];
       X[k] += h * V[k] + h2 * a + h3 * b + h4 * c + h5 * d;
       V[k] += h * a + h2 * b + h3 * c + h4 * d;
@@ -74,10 +78,8 @@ void System::gear_step(double dt) {
       AL[k] = al + h * b2 + h2 * b3;
       B2[k] = b2 + h * b3;
     }
-#pragma omp barrier
     if (have_ref) {
-#pragma omp for schedule(static) nowait
-      for (long i = 0; i < n; ++i) {
+      for (long i = own_begin; i < own_end; ++i) {
         if (!g.active[i]) continue;
         const double d2 = (g.x[i] - xr[i]).squaredNorm();
         if (!(d2 <= 1e30)) bad = i;
@@ -89,10 +91,10 @@ void System::gear_step(double dt) {
         }
       }
     }
-    thr_disp2_[tid] = worst;
-    thr_bad_[tid] = bad;
-    thr_step2_[tid] = step2;
-    thr_step_i_[tid] = step_i;
+    thr_[tid].disp2 = worst;
+    thr_[tid].bad = bad;
+    thr_[tid].step2 = step2;
+    thr_[tid].step_i = step_i;
 #pragma omp barrier
     if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::gear_correct);
   }
@@ -101,7 +103,6 @@ void System::gear_step(double dt) {
 
 void System::verlet_step(double dt) {
   Grains& g = g_;
-  const long n = static_cast<long>(g.size());
   const int nthr = n_threads_;
   if (!gear_started_) {
     compute_forces(0.0);
@@ -116,8 +117,7 @@ void System::verlet_step(double dt) {
     const int tid = omp_get_thread_num();
     double worst = 0.0, step2 = 0.0;
     long bad = -1, step_i = -1;
-#pragma omp for schedule(static) nowait
-    for (long i = 0; i < n; ++i) {
+    for (long i = split_[tid]; i < split_[tid + 1]; ++i) {  // own grains, as in gear_step
       if (!g.active[i]) continue;
       g.v[i] += (hh * g.inv_m[i]) * g.f[i];
       g.w[i] += (hh * g.inv_I[i]) * g.t[i];
@@ -133,10 +133,10 @@ void System::verlet_step(double dt) {
         else worst = d2 > worst ? d2 : worst;
       }
     }
-    thr_disp2_[tid] = worst;
-    thr_bad_[tid] = bad;
-    thr_step2_[tid] = step2;
-    thr_step_i_[tid] = step_i;
+    thr_[tid].disp2 = worst;
+    thr_[tid].bad = bad;
+    thr_[tid].step2 = step2;
+    thr_[tid].step_i = step_i;
 #pragma omp barrier
     if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::verlet_kick);
   }

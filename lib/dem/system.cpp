@@ -147,14 +147,21 @@ void System::initialise() {
   }
   skin_m_ = cfg_.skin_m >= 0.0 ? cfg_.skin_m : 0.2 * r_max;
   n_threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
+  {
+    // Every grain belongs to one thread's range (split_), so a region must run with exactly
+    // n_threads_ threads: a runtime that grants fewer (thread limit, dynamic teams) sets the count.
+    int team = n_threads_;
+#pragma omp parallel num_threads(n_threads_)
+#pragma omp single
+    team = omp_get_num_threads();
+    if (team != n_threads_) {
+      log::warn("dem: ", n_threads_, " threads asked for, the OpenMP runtime gives ", team, "; using ", team);
+      n_threads_ = team;
+    }
+  }
   fbuf_.assign(n_threads_, std::vector<Vec3>(n, Vec3::Zero()));
   tbuf_.assign(n_threads_, std::vector<Vec3>(n, Vec3::Zero()));
-  thr_max_ov_.assign(n_threads_, 0.0);
-  thr_contacts_.assign(n_threads_, 0);
-  thr_disp2_.assign(n_threads_, 0.0);
-  thr_bad_.assign(n_threads_, -1);
-  thr_step2_.assign(n_threads_, 0.0);
-  thr_step_i_.assign(n_threads_, -1);
+  thr_.assign(n_threads_, ThreadStats{});
   wall_spring_.assign(walls_.size() * n, Vec3::Zero());
   inv_m3_.assign(3 * n, 0.0);
   inv_I3_.assign(3 * n, 0.0);
@@ -176,13 +183,15 @@ void System::initialise() {
 void System::compute_splits() {
   // Rows weighted by their work: every listed pair costs a distance test, a pair in contact at
   // the time of the build about kContactCost more (the contact law, two square roots, the
-  // tangential spring), every grain one unit (its wall tests are split by index, not here).
+  // tangential spring), every grain one unit (its wall tests, integration and reduction follow
+  // the same ranges; a larger grain weight was not faster on the peer cases, docs/dem.md).
   // Weighting by listed pairs alone left a quarter of the two-thread chute in barrier waits
   // (the dilute front lists pairs that are not in contact; docs/dem.md).
   constexpr double kContactCost = 4.0;
   const int n = static_cast<int>(g_.size());
   split_.assign(n_threads_ + 1, n);
   split_[0] = 0;
+  acc_end_.assign(n_threads_, n);
   if (n_threads_ == 1) return;
   row_work_.resize(n + 1);
   row_work_[0] = 0.0;
@@ -202,6 +211,15 @@ void System::compute_splits() {
   for (int i = 0; i < n && t < n_threads_; ++i) {
     const double done = row_work_[i + 1];
     while (t < n_threads_ && done >= total * t / n_threads_) split_[t++] = i + 1;
+  }
+  // The half list holds j > i only, so thread t writes its accumulator at [split_[t], acc_end_[t]):
+  // it zeroes and the reduction reads no more than that (the rest would only carry cache lines
+  // between the cores every step; docs/dem.md, "Two threads").
+  for (int q = 0; q < n_threads_; ++q) {
+    int hi = split_[q + 1];
+    for (int i = split_[q]; i < split_[q + 1]; ++i)
+      if (nl_.row[i + 1] > nl_.row[i]) hi = std::max(hi, nl_.col[nl_.row[i + 1] - 1] + 1);
+    acc_end_[q] = hi;
   }
 }
 

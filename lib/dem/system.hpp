@@ -138,13 +138,20 @@ class System {
   std::vector<Vec3> wall_spring_;  // [wall * n + i]
   NeighborList nl_;
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;  // per-thread accumulators
-  std::vector<double> thr_max_ov_;
-  std::vector<long> thr_contacts_;
-  std::vector<double> thr_disp2_;  // per-thread largest squared displacement since the build
-  std::vector<long> thr_bad_;      // per-thread index of a non-finite position (-1: none)
-  std::vector<double> thr_step2_;  // per-thread largest (|v| dt / r)^2 of this step
-  std::vector<long> thr_step_i_;   // and the grain that has it
-  std::vector<int> split_;         // balanced row ranges of the pair loop, one per thread
+  // Per-thread results of a step, one cache line each (written by its thread every step).
+  struct alignas(64) ThreadStats {
+    double max_ov = 0.0;  // largest overlap / radius
+    long contacts = 0;
+    double disp2 = 0.0;  // largest squared displacement since the build
+    long bad = -1;       // index of a non-finite position (-1: none)
+    double step2 = 0.0;  // largest (|v| dt / r)^2 of this step
+    long step_i = -1;    // and the grain that has it
+  };
+  std::vector<ThreadStats> thr_;
+  std::vector<int> split_;         // balanced grain ranges, one per thread: its rows of the pair
+                                   // loop and the grains it integrates and reduces (ownership)
+  std::vector<int> acc_end_;       // per thread: 1 + the largest grain index its accumulator holds
+                                   // ([split_[t], acc_end_[t]): own rows and their partners j > i)
   std::vector<double> row_work_;   // prefix sums of the estimated pair work per row (compute_splits)
   // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
   // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.
