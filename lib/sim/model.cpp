@@ -1,5 +1,7 @@
 #include "sim/model.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -271,6 +273,10 @@ Model build_model(const scene::Scene& s, const scene::Catalog& catalog, int thre
   Model m;
   m.scene = s;
   m.threads = threads;
+  // The shell and the fluid size their OpenMP regions from the runtime's thread count, the DEM
+  // from its own config: the run's count is set here (and again in run()) so that a caller
+  // asking for one thread gets one in every module, not only through the command line.
+  if (threads > 0) omp_set_num_threads(threads);
   m.quality = quality_preset(s.numerics.quality);
   m.gravity_m_s2 = gravity_of(s);
   m.slope_deg = s.channel ? s.channel->slope_deg : 0.0;

@@ -30,7 +30,7 @@ struct Model {
   scene::Scene scene;
   std::optional<scene::CatalogEntry> entry;  ///< catalog entry of the barrier, if any
   QualityPreset quality;
-  int threads = 1;
+  int threads = 1;  ///< OpenMP threads of every module (build_model() and run() set the runtime's count)
 
   // Geometry and load case (SI, channel frame: x along the axis, bed z = 0).
   Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);

@@ -1,5 +1,7 @@
 #include "sim/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -213,6 +215,7 @@ std::string utc_now() {
 }  // namespace
 
 io::Result run(Model& m, const RunOptions& opt) {
+  if (m.threads > 0) omp_set_num_threads(m.threads);  // every module's regions (build_model)
   const double wall0 = wall_seconds();
   TimerRegistry::global().clear();
   const auto& sc = m.scene;

@@ -1,6 +1,7 @@
 // The standard load case (SPEC Sec. 3) resolved into a model, without running it: the derived
 // geometry and inventory must match the specification.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -98,4 +99,26 @@ TEST(StandardCase, BarrierAgainstTheReleasedDebrisIsRefused) {
   const auto ok = scene::load_scene(root + "/catalogs/cases/standard.toml",
                                     {"numerics.quality=draft", "barrier.release_distance=7"}, &cat);
   EXPECT_NO_THROW((void)sim::build_model(ok, cat, 1));
+}
+
+// The thread count given to build_model() is the one every module's OpenMP regions use (the shell
+// and the fluid read the runtime's count): before the twelfth session only the command line set
+// it, so a library caller asking for one thread (the hard-case tests) ran the shell and the fluid
+// on all cores, and two such tests side by side oversubscribed the machine.
+TEST(StandardCase, BuildModelSetsTheRunsThreadCount) {
+  const std::string root = BD_SOURCE_DIR;
+  const auto cat = scene::Catalog::load(root + "/catalogs/barriers.toml");
+  const auto sc = scene::load_scene(root + "/catalogs/cases/standard.toml", {"numerics.quality=draft"}, &cat);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  {
+    const sim::Model m = sim::build_model(sc, cat, 1);
+    EXPECT_EQ(omp_get_max_threads(), 1);
+    int team = 0;
+#pragma omp parallel
+#pragma omp single
+    team = omp_get_num_threads();
+    EXPECT_EQ(team, 1);
+  }
+  omp_set_num_threads(before);
 }
