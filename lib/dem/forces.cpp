@@ -237,11 +237,9 @@ bool System::rebuild_in_region(int nthr) {
   // Every thread takes the same decision: force_rebuild_ is only reset after the region.
   const bool rb = force_rebuild_ || worst > 0.25 * skin_m_ * skin_m_;
   if (rb) {
+    nl_.build_in_region(g_.x, g_.r, g_.active, skin_m_, omp_get_thread_num(), nthr);
 #pragma omp single
-    {
-      nl_.build(g_.x, g_.r, g_.active, skin_m_);
-      compute_splits();
-    }
+    compute_splits();
   }
   return true;
 }

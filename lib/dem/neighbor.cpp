@@ -31,94 +31,111 @@ bool NeighborList::needs_rebuild(const std::vector<Vec3>& x, const std::vector<u
 
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& r,
                          const std::vector<uint8_t>& active, double skin_m) {
+  // Outside a parallel region the worksharing directives below bind to a team of one thread.
+  build_in_region(x, r, active, skin_m, 0, 1);
+}
+
+void NeighborList::bin(const std::vector<Vec3>& x, const std::vector<double>& r,
+                       const std::vector<uint8_t>& active, double skin_m, int nthr) {
   const int n = static_cast<int>(x.size());
   std::swap(row, old_row_);
   std::swap(col, old_col_);
   std::swap(spring, old_spring_);
-  const bool had_old = built_ && static_cast<int>(old_row_.size()) == n + 1;
+  had_old_ = built_ && static_cast<int>(old_row_.size()) == n + 1;
   row.assign(n + 1, 0);
-  col.clear();
-  spring.clear();
   skin_m_ = skin_m;
   x_ref_ = x;
+  if (static_cast<int>(part_col_.size()) < nthr) part_col_.resize(nthr);
 
   // bounding box and cell size
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   double rmax = 0.0;
-  int n_active = 0;
+  n_active_ = 0;
   for (int i = 0; i < n; ++i) {
     if (!active[i]) continue;
     lo = lo.cwiseMin(x[i]);
     hi = hi.cwiseMax(x[i]);
     rmax = std::max(rmax, r[i]);
-    ++n_active;
+    ++n_active_;
   }
-  if (n_active == 0) {
+  if (n_active_ == 0) {
+    col.clear();
+    spring.clear();
     built_ = true;
     ++n_builds_;
     return;
   }
   double h = 2.0 * rmax + skin_m;
-  int dims[3];
   for (;;) {
     long total = 1;
     for (int d = 0; d < 3; ++d) {
-      dims[d] = static_cast<int>((hi[d] - lo[d]) / h) + 1;
-      total *= dims[d];
+      dims_[d] = static_cast<int>((hi[d] - lo[d]) / h) + 1;
+      total *= dims_[d];
     }
-    if (total <= std::max<long>(64, 8L * n_active)) break;
+    if (total <= std::max<long>(64, 8L * n_active_)) break;
     h *= 1.5;  // sparse or runaway grains: coarser cells keep the grid small
   }
-  const long n_cells = static_cast<long>(dims[0]) * dims[1] * dims[2];
+  lo_ = lo;
+  h_ = h;
+  const long n_cells = static_cast<long>(dims_[0]) * dims_[1] * dims_[2];
   cell_start_.assign(n_cells + 1, 0);
   cell_of_.assign(n, -1);
-  auto cidx = [&](const Vec3& p, int c[3]) {
-    for (int d = 0; d < 3; ++d) c[d] = std::min(dims[d] - 1, std::max(0, static_cast<int>((p[d] - lo[d]) / h)));
-  };
   for (int i = 0; i < n; ++i) {
     if (!active[i]) continue;
     int c[3];
-    cidx(x[i], c);
-    cell_of_[i] = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+    for (int d = 0; d < 3; ++d) c[d] = std::min(dims_[d] - 1, std::max(0, static_cast<int>((x[i][d] - lo[d]) / h)));
+    cell_of_[i] = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
     ++cell_start_[cell_of_[i] + 1];
   }
   for (long c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(n_active);
+  cell_items_.resize(n_active_);
   tmp_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i)
     if (active[i]) cell_items_[tmp_[cell_of_[i]]++] = i;
+}
 
-  for (int i = 0; i < n; ++i) {
-    row[i] = static_cast<int>(col.size());
+void NeighborList::build_in_region(const std::vector<Vec3>& x, const std::vector<double>& r,
+                                   const std::vector<uint8_t>& active, double skin_m, int tid, int nthr) {
+  const int n = static_cast<int>(x.size());
+#pragma omp single
+  bin(x, r, active, skin_m, nthr);
+  if (n_active_ == 0) return;  // every thread read it after the single's barrier
+  // Rows [i0, i1) of this thread: their columns (ascending) into its own part, row[i + 1] = count.
+  const int i0 = static_cast<int>(static_cast<long>(n) * tid / nthr);
+  const int i1 = static_cast<int>(static_cast<long>(n) * (tid + 1) / nthr);
+  std::vector<int>& part = nthr == 1 ? col : part_col_[tid];  // one thread: straight into col
+  part.clear();
+  const int* __restrict cs = cell_start_.data();
+  const int* __restrict items = cell_items_.data();
+  for (int i = i0; i < i1; ++i) {
     if (!active[i]) continue;
-    int c[3];
-    cidx(x[i], c);
-    const std::size_t start = col.size();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int cz = c[2] + dz;
-      if (cz < 0 || cz >= dims[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = c[1] + dy;
-        if (cy < 0 || cy >= dims[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int cx = c[0] + dx;
-          if (cx < 0 || cx >= dims[0]) continue;
-          const long cc = (static_cast<long>(cz) * dims[1] + cy) * dims[0] + cx;
-          for (int k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
-            const int j = cell_items_[k];
+    const std::size_t start = part.size();
+    const int ci = cell_of_[i];
+    const int cx0 = ci % dims_[0], cy0 = (ci / dims_[0]) % dims_[1], cz0 = ci / (dims_[0] * dims_[1]);
+    for (int cz = std::max(0, cz0 - 1); cz <= std::min(dims_[2] - 1, cz0 + 1); ++cz)
+      for (int cy = std::max(0, cy0 - 1); cy <= std::min(dims_[1] - 1, cy0 + 1); ++cy)
+        for (int cx = std::max(0, cx0 - 1); cx <= std::min(dims_[0] - 1, cx0 + 1); ++cx) {
+          const long cc = (static_cast<long>(cz) * dims_[1] + cy) * dims_[0] + cx;
+          for (int k = cs[cc]; k < cs[cc + 1]; ++k) {
+            const int j = items[k];
             if (j <= i) continue;
             const double cut = r[i] + r[j] + skin_m;
-            if ((x[j] - x[i]).squaredNorm() < cut * cut) col.push_back(j);
+            if ((x[j] - x[i]).squaredNorm() < cut * cut) part.push_back(j);
           }
         }
-      }
-    }
-    std::sort(col.begin() + start, col.end());
+    std::sort(part.begin() + start, part.end());
+    row[i + 1] = static_cast<int>(part.size() - start);
   }
-  row[n] = static_cast<int>(col.size());
-  spring.assign(col.size(), Vec3::Zero());
-  if (had_old) {
-    for (int i = 0; i < n; ++i) {
+#pragma omp barrier
+#pragma omp single
+  {
+    for (int i = 0; i < n; ++i) row[i + 1] += row[i];
+    if (nthr > 1) col.resize(row[n]);
+    spring.assign(row[n], Vec3::Zero());
+  }
+  if (nthr > 1) std::copy(part.begin(), part.end(), col.begin() + row[i0]);
+  if (had_old_) {
+    for (int i = i0; i < i1; ++i) {
       int a = old_row_[i];
       const int ae = old_row_[i + 1];
       for (int k = row[i]; k < row[i + 1] && a < ae; ++k) {
@@ -127,8 +144,11 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
       }
     }
   }
-  built_ = true;
-  ++n_builds_;
+#pragma omp single
+  {
+    built_ = true;
+    ++n_builds_;
+  }
 }
 
 }  // namespace bd::dem

@@ -17,6 +17,11 @@ class NeighborList {
   /// grows beyond its capacity (not per step).
   void build(const std::vector<Vec3>& x, const std::vector<double>& r,
              const std::vector<uint8_t>& active, double skin_m);
+  /// The same list, built by all nthr threads of the calling OpenMP parallel region (each calls
+  /// it with its own tid): the cell binning on one thread, the rows and the transfer of the
+  /// springs split in equal index ranges. The list does not depend on the thread count.
+  void build_in_region(const std::vector<Vec3>& x, const std::vector<double>& r,
+                       const std::vector<uint8_t>& active, double skin_m, int tid, int nthr);
   /// True when an active grain moved more than skin/2 since the last build (or never built).
   /// Throws NumericalError on a non-finite position (grain index in the message).
   bool needs_rebuild(const std::vector<Vec3>& x, const std::vector<uint8_t>& active,
@@ -39,6 +44,15 @@ class NeighborList {
   std::vector<Vec3> x_ref_;
   std::vector<int> cell_of_, cell_start_, cell_items_;
   std::vector<int> tmp_;
+  std::vector<std::vector<int>> part_col_;  // per thread: the columns of its rows (build_in_region)
+  // Serial part of a build: swaps the old list out, records x_ref_, bins the active grains.
+  void bin(const std::vector<Vec3>& x, const std::vector<double>& r, const std::vector<uint8_t>& active,
+           double skin_m, int nthr);
+  Vec3 lo_ = Vec3::Zero();
+  double h_ = 1.0;
+  int dims_[3] = {1, 1, 1};
+  int n_active_ = 0;
+  bool had_old_ = false;
   double skin_m_ = 0.0;
   bool built_ = false;
   long n_builds_ = 0;

@@ -119,7 +119,7 @@ class System {
   void gear_step(double dt);
   void verlet_step(double dt);
   /// Inside a parallel region: displacement check (per-thread maxima already stored) and, when
-  /// needed, one thread rebuilds the list. Returns false when a position is not finite.
+  /// needed, the threads rebuild the list together. Returns false when a position is not finite.
   bool rebuild_in_region(int nthr);
   void compute_splits();
   /// Inside a parallel region (all threads): contact forces, reduction, `fin` per grain.
