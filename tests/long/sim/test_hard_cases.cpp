@@ -23,7 +23,7 @@
 // float round-off, the watchdog stops at 1e-2), grains in + out = grains placed.
 //
 // Each case prints one line (BD_HARD: ...) with the figures of docs/hard-cases.md.
-// Run:  build/tests/test_long_sim --gtest_filter='HardCases*'   (about 45 min on one thread)
+// Run:  build/tests/test_long_sim --gtest_filter='HardCases*'   (about 5 min on one thread, 22 Dec)
 #include <gtest/gtest.h>
 
 #include <chrono>
