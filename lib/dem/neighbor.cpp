@@ -75,8 +75,6 @@ void NeighborList::bin(const std::vector<Vec3>& x, const std::vector<double>& r,
     if (total <= std::max<long>(64, 8L * n_active_)) break;
     h *= 1.5;  // sparse or runaway grains: coarser cells keep the grid small
   }
-  lo_ = lo;
-  h_ = h;
   const long n_cells = static_cast<long>(dims_[0]) * dims_[1] * dims_[2];
   cell_start_.assign(n_cells + 1, 0);
   cell_of_.assign(n, -1);

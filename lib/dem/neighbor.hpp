@@ -48,8 +48,6 @@ class NeighborList {
   // Serial part of a build: swaps the old list out, records x_ref_, bins the active grains.
   void bin(const std::vector<Vec3>& x, const std::vector<double>& r, const std::vector<uint8_t>& active,
            double skin_m, int nthr);
-  Vec3 lo_ = Vec3::Zero();
-  double h_ = 1.0;
   int dims_[3] = {1, 1, 1};
   int n_active_ = 0;
   bool had_old_ = false;
