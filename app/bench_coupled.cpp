@@ -5,7 +5,6 @@
 // simulated seconds per wall second and the per-module split of the run's own timer table
 // (lib/sim/simulation.cpp: lbm, dem, shell, coupling.*), each the median of --repeats runs.
 // No physics here: lib/sim builds and steps the model.
-#include <omp.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -114,7 +113,6 @@ void add_bench_coupled(CLI::App& bench) {
   cmd->add_option("--barrier", o->variants, "shell, rigid or both")
       ->check(CLI::IsMember({"shell", "rigid", "both"}))->capture_default_str();
   cmd->callback([o]() {
-    omp_set_num_threads(o->threads);
     std::vector<VariantResult> rows;
     for (const char* b : {"shell", "rigid"})
       if (o->variants == "both" || o->variants == b) rows.push_back(run_variant(*o, b));

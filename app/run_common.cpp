@@ -105,7 +105,6 @@ bd::io::Result run_to_folder(const RunSettings& s, const std::string& scene_path
   const bd::scene::Scene scene = bd::scene::load_scene(scene_path, sets, &cat);
   int threads = s.threads > 0 ? s.threads : static_cast<int>(scene.numerics.threads);
   if (threads <= 0) threads = omp_get_max_threads();
-  omp_set_num_threads(threads);
   bd::sim::Model model = bd::sim::build_model(scene, cat, threads);
   bd::sim::RunOptions ro;
   ro.end_time_s = s.end_time;
