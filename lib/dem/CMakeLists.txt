@@ -3,6 +3,7 @@ add_library(bd_dem
   material.cpp
   walls.cpp
   neighbor.cpp
+  order.cpp
   forces.cpp
   integrator.cpp
   system.cpp

@@ -83,6 +83,10 @@ std::unique_ptr<System> make_peer_case(const std::string& name, const std::strin
   return sys;
 }
 
+namespace {
+constexpr long kSortEvery = 1000;  // steps between spatial renumberings of the grains
+}  // namespace
+
 BenchResult run_peer_bench(const std::string& case_name, const std::string& peer_dir,
                            const std::string& integrator, int threads, long steps, int repeats) {
   if (steps <= 0) throw InputError({{"", "bench.steps", std::to_string(steps), "must be > 0"}});
@@ -101,8 +105,16 @@ BenchResult run_peer_bench(const std::string& case_name, const std::string& peer
     sys->initialise();
     log::set_level(lvl);
     const double dt = sys->dt();
+    // The peer files list the grains layer by layer; the bench keeps no grain index, so it
+    // renumbers them in spatial order at set-up and every kSortEvery steps of the timed loop
+    // (the LAMMPS family's atom sort does the same, by default every 1000 steps; docs/dem.md,
+    // "Spatial order").
+    sys->sort_grains();
     const auto t0 = std::chrono::steady_clock::now();
-    for (long s = 0; s < steps; ++s) sys->step(dt);
+    for (long s = 0; s < steps; ++s) {
+      if (s > 0 && s % kSortEvery == 0) sys->sort_grains();
+      sys->step(dt);
+    }
     const auto t1 = std::chrono::steady_clock::now();
     times.push_back(std::chrono::duration<double>(t1 - t0).count());
     const Diagnostics d = sys->diagnostics();

@@ -26,6 +26,11 @@ class NeighborList {
   /// Throws NumericalError on a non-finite position (grain index in the message).
   bool needs_rebuild(const std::vector<Vec3>& x, const std::vector<uint8_t>& active,
                      double t_s, int threads = 1) const;
+  /// Renames the grains of a built list: grain i becomes new_of_old[i]. Each pair is stored
+  /// again under its smaller new index with its spring negated when the pair's orientation
+  /// flips (the spring is the elongation of the first grain relative to the second), rows
+  /// sorted again; x_ref is permuted with the grains. The listed pairs do not change.
+  void permute(const std::vector<int>& new_of_old);
   void invalidate() { built_ = false; }
   bool built() const { return built_; }
   double skin_m() const { return skin_m_; }

@@ -42,6 +42,8 @@ int System::add_grain(const Vec3& x_m, double r_m, int material, const Vec3& v_m
   g.mat.push_back(static_cast<uint8_t>(material));
   g.active.push_back(1);
   for (auto* p : {&g.a, &g.x3, &g.x4, &g.x5, &g.wd, &g.w2, &g.w3}) p->push_back(Vec3::Zero());
+  id_.push_back(static_cast<int>(g.size()) - 1);
+  index_of_id_.push_back(static_cast<int>(g.size()) - 1);
   return static_cast<int>(g.size()) - 1;
 }
 

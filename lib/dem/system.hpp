@@ -4,7 +4,9 @@
 //   add grains/walls -> initialise() (derives and logs numerics) -> add to f_ext/t_ext ->
 //   step(dt) or substeps(n, dt) -> diagnostics().
 #pragma once
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/math.hpp"
@@ -108,6 +110,21 @@ class System {
   std::size_t n_grains() const { return g_.size(); }
   double skin_m() const { return skin_m_; }
 
+  /// Renumbers the grains in spatial order (cells of the neighbour-list size, x-major; removed
+  /// grains last) so that each thread's index range is a compact slab of the domain and a
+  /// grain's neighbours lie near it in memory. Every per-grain array, the Gear history, the
+  /// contact springs (grain-grain and grain-wall) and the neighbour list are permuted with
+  /// the grains, so the motion is the same up to the order of force summation. Returns
+  /// new_of_old: grain i before the call is grain new_of_old[i] after it. A caller that keeps
+  /// grain indices across the call must remap them; ids() keeps each grain's number of
+  /// add_grain(). Initialises the system if needed. docs/dem.md, "Spatial order".
+  const std::vector<int>& sort_grains();
+  /// The add_grain() index of the grain now at each position (the identity until a sort).
+  const std::vector<int>& ids() const { return id_; }
+  /// Position of the grain that add_grain() numbered `id`.
+  int index_of_id(int id) const { return index_of_id_[id]; }
+  long n_sorts() const { return n_sorts_; }
+
   /// Evaluates forces at the current state without moving (used by the integrators; public
   /// for tests and for the coupling module's first step).
   void compute_forces(double dt_s);
@@ -156,6 +173,12 @@ class System {
   // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
   // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.
   std::vector<double> inv_m3_, inv_I3_;
+  std::vector<int> id_, index_of_id_;  // add_grain() number of each position, and its inverse
+  std::vector<int> new_of_old_;        // the last sort's permutation (returned by sort_grains)
+  std::vector<std::pair<std::int64_t, int>> sort_key_;  // scratch of sort_grains
+  std::vector<Vec3> sort_v3_;                           // scratch of sort_grains
+  std::vector<double> sort_d_;
+  long n_sorts_ = 0;
   bool force_rebuild_ = true;
   double gear_k_[6] = {0, 0, 0, 0, 0, 0}, gear_q_[3] = {0, 0, 0}, kick_h_ = 0.0;
   TimeStepPlan plan_;
