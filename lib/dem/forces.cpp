@@ -248,7 +248,7 @@ void System::post_force_checks(double dt) {
   force_rebuild_ = false;
   for (int q = 0; q < n_threads_; ++q)
     if (thr_[q].bad >= 0)
-      throw NumericalError("dem", "non-finite position of grain " + std::to_string(id_[thr_[q].bad]) + " at t = " +
+      throw NumericalError("dem", "non-finite position of grain " + grain_name(thr_[q].bad) + " at t = " +
                                       std::to_string(t_s_) + " s");
   // Travel per step (the grains' CFL number): the velocity of the predictor (Gear) or of the
   // half kick (Verlet) times dt, against the radius.
@@ -262,7 +262,7 @@ void System::post_force_checks(double dt) {
   const double lim = cfg_.step_travel_limit;
   if (!(step2 <= lim * lim)) {
     const std::size_t i = std::size_t(step_i < 0 ? 0 : step_i);
-    throw NumericalError("dem", "grain " + std::to_string(id_[i]) + " (radius " + std::to_string(g_.r[i]) +
+    throw NumericalError("dem", "grain " + grain_name(static_cast<long>(i)) + " (radius " + std::to_string(g_.r[i]) +
                                     " m) moved " + std::to_string(std::sqrt(step2)) +
                                     " radii in one step (speed " + std::to_string(g_.v[i].norm()) +
                                     " m/s, dt " + std::to_string(dt) + " s) at t = " +

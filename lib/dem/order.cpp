@@ -4,6 +4,7 @@
 // scatter moves cache lines between the cores every step (docs/dem.md, "Spatial order").
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "dem/system.hpp"
 
@@ -91,6 +92,12 @@ const std::vector<int>& System::sort_grains() {
   if (nl_.built()) compute_splits();
   ++n_sorts_;
   return new_of_old_;
+}
+
+std::string System::grain_name(long i) const {
+  std::string s = std::to_string(i);
+  if (i >= 0 && i < static_cast<long>(id_.size()) && id_[i] != i) s += " (added as " + std::to_string(id_[i]) + ")";
+  return s;
 }
 
 void NeighborList::permute(const std::vector<int>& new_of_old) {

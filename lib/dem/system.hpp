@@ -124,6 +124,8 @@ class System {
   /// Position of the grain that add_grain() numbered `id`.
   int index_of_id(int id) const { return index_of_id_[id]; }
   long n_sorts() const { return n_sorts_; }
+  /// "i", or "i (added as k)" once a sort has renumbered grain i: for messages.
+  std::string grain_name(long i) const;
 
   /// Evaluates forces at the current state without moving (used by the integrators; public
   /// for tests and for the coupling module's first step).
