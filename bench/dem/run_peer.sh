@@ -40,16 +40,19 @@ for rep in $(seq 1 "$REPEATS"); do
     /usr/bin/time -f "%U %S" -o cpu.txt liggghts -in $IN -var nsteps "$STEPS" -log lig1.log > /dev/null 2>&1
     t=$(grep "Loop time" lig1.log | awk '{print $4}'); echo "$case liggghts 1 $t" >> "$OUT"
     echo "$case liggghts cpu1 $(awk '{print $1 + $2}' cpu.txt)" >> "$OUT"
+    # Our JSON goes to a file and is read after the run: a reader started beside the run (a
+    # pipe into python3) took the second core during the timed loop and cost the two-thread
+    # runs 16-19 % (measured 22 Dec: 1.06-1.09 s piped against 0.91 s to a file, chute, Gear).
     for integ in $INTEGRATORS; do
-      /usr/bin/time -f "%U %S" -o cpu.txt "$BD_BIN" bench dem --case $case --integrator $integ --threads 1 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json 2>/dev/null \
-        | python3 -c "import json,sys; r=json.load(sys.stdin)['results'][0]; print('$case ours-$integ 1', r['wall_s_median'])" >> "$OUT"
+      /usr/bin/time -f "%U %S" -o cpu.txt "$BD_BIN" bench dem --case $case --integrator $integ --threads 1 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json > ours.json 2>/dev/null
+      python3 -c "import json; r=json.load(open('ours.json'))['results'][0]; print('$case ours-$integ 1', r['wall_s_median'])" >> "$OUT"
       echo "$case ours-$integ cpu1 $(awk '{print $1 + $2}' cpu.txt)" >> "$OUT"
     done
     mpirun --allow-run-as-root --oversubscribe -np 2 liggghts -in $IN $GRID -var nsteps "$STEPS" -log lig2.log > /dev/null 2>&1
     t=$(grep "Loop time" lig2.log | awk '{print $4}'); echo "$case liggghts 2 $t" >> "$OUT"
     for integ in $INTEGRATORS; do
-      "$BD_BIN" bench dem --case $case --integrator $integ --threads 2 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json 2>/dev/null \
-        | python3 -c "import json,sys; r=json.load(sys.stdin)['results'][0]; print('$case ours-$integ 2', r['wall_s_median'])" >> "$OUT"
+      "$BD_BIN" bench dem --case $case --integrator $integ --threads 2 --steps "$STEPS" --repeats 1 --peer-dir "$PEER_DIR" --json > ours.json 2>/dev/null
+      python3 -c "import json; r=json.load(open('ours.json'))['results'][0]; print('$case ours-$integ 2', r['wall_s_median'])" >> "$OUT"
     done
   done
 done
