@@ -160,6 +160,10 @@ class Shell {
 
   /// Internal forces dU/dx (N) at the current state into fx, fy, fz (size n_nodes); returns
   /// energies (membrane, bending, rim membrane). Thread-parallel over elements.
+  /// Run-time choice of the element-force evaluation on meshes from 512 elements with more than
+  /// one thread: -1 not chosen (or not applicable), 0 serial, 1 threaded; and the probes run.
+  int force_threads_choice() const { return choice_.use; }
+  int force_threads_probes() const { return choice_.probes; }
   void internal_forces(const double* x, const double* y, const double* z, double* fx, double* fy,
                        double* fz, double* U_membrane, double* U_bending, double* U_rim) const;
 
@@ -286,6 +290,20 @@ class Shell {
   std::vector<int> gidx_, fb_ptr_, fb_off_;
   struct alignas(64) ForceBatch { double f[kPatchSize][3][kBatch]; };
   mutable std::vector<ForceBatch> fb_;
+  // Serial or threaded element forces, chosen at run time from timings (internal_forces; the
+  // forces are the same either way, docs/shell.md "Two threads: chosen at run time").
+  struct ThreadChoice {
+    long calls = 0;          // evaluations since the current probe began
+    long next_probe = 0;     // evaluations in the chosen mode before the next probe
+    double last_start_s = 0.0;      // start of the previous evaluation of the probe
+    double block_s = 0.0;           // time of the current probe block so far
+    double best_s[2] = {0.0, 0.0};  // shortest block per mode in this probe (0: none yet)
+    int use = -1;            // 0 serial, 1 threaded, -1 not chosen yet
+    int probes = 0, switches = 0;
+  };
+  mutable ThreadChoice choice_;
+  /// The mode of the next evaluation (true: threaded); runs the probes.
+  bool threaded_forces_next() const;
   // scratch (no per-step allocation)
   mutable std::vector<double> xc_, yc_, zc_, fcx_, fcy_, fcz_;
   mutable std::vector<double> scratch_x_, scratch_y_, scratch_z_;
