@@ -16,7 +16,8 @@ namespace {
 // explicit step (bench coupled, docs/shell.md "Two threads"); on a loaded machine a fork-join
 // with a descheduled thread costs far more than the work (load ~12: 30 ms per force evaluation
 // of a 128-element mesh against 35 us on one thread), which is why runs on a shared machine
-// should ask for --threads 1. One thread never enters an OpenMP region here.
+// should ask for --threads 1. One thread never enters an OpenMP region here. From this size on
+// the element forces are serial or threaded as measured at run time (threaded_forces_next).
 constexpr int kParallelElements = 512;
 constexpr int kParallelNodes = 20000;
 
