@@ -15,14 +15,11 @@ using bd::Vec3;
 using namespace bd::dem;
 
 namespace {
-struct Quiet {
-  Quiet() { bd::log::set_level(bd::log::Level::warn); }
-} quiet;
-
 // 300 grains dropped into a box in an order unrelated to position (a shuffled lattice), with
 // the Coulomb-limited tangential spring, then settled for 1 s, so that grain-grain and
 // grain-wall springs carry static friction when the copies are compared.
 System pile(const std::string& integ, int threads) {
+  bd::log::ScopedLevel quiet(bd::log::Level::warn);
   Config c;
   c.integrator = integ;
   c.threads = threads;
@@ -61,6 +58,7 @@ double worst(const System& a, const System& b, F field) {
 }  // namespace
 
 TEST(SpatialOrder, PermutationIsConsistentAndSpatial) {
+  bd::log::ScopedLevel quiet(bd::log::Level::warn);
   System s = pile("gear", 1);
   const std::vector<Vec3> x_before = s.grains().x;
   const std::vector<int> p = s.sort_grains();
