@@ -11,8 +11,9 @@ namespace bd::dem {
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "flat double views of Vec3 arrays need packed Vec3");
 
-/// One contiguous array per attribute, all of length size(). SI units. Grains are never erased
-/// (indices stay stable for the coupling module); removed grains get active = 0.
+/// One contiguous array per attribute, all of length size(). SI units. Grains are never erased;
+/// removed grains get active = 0. Indices change only in System::sort_grains(), which the owner
+/// calls (the coupled model once, before any module keeps an index).
 struct Grains {
   std::vector<Vec3> x;      ///< centre position [m]
   std::vector<Vec3> v;      ///< velocity [m/s]
