@@ -148,7 +148,9 @@ TEST_P(HardCases, FinishesConservedOrStopsNamingTheModule) {
   for (const auto& t : r.meta.timings.items) std::printf(" %s %.1f", t.key.c_str(), t.value);
   std::printf("\n");
   EXPECT_LT(std::abs(mass_err), 1e-3) << "fluid mass not conserved";
-  if (m.grains) EXPECT_EQ(n_in + n_out, static_cast<double>(m.n_grains)) << "grains lost or created";
+  if (m.grains) {
+    EXPECT_EQ(n_in + n_out, static_cast<double>(m.n_grains)) << "grains lost or created";
+  }
   EXPECT_TRUE(std::isfinite(ek) && std::isfinite(es));
   EXPECT_GT(released, 0.0) << "the debris must have descended";
   EXPECT_LE(ek + es, 1.01 * released + 1e3) << "energy not bounded by the released potential energy";
@@ -156,8 +158,9 @@ TEST_P(HardCases, FinishesConservedOrStopsNamingTheModule) {
   // finished with exit 0 and a grain-node overlap of 0.81 r (docs/shell.md, "Contact forces in the
   // explicit step"). Limit: twice SPEC's 5 % accuracy target for the standard case, so that hard
   // cases keep the slack of their harsher loading while a broken contact fails.
-  if (r.meta.conservation.has("max_overlap_barrier_over_radius"))
+  if (r.meta.conservation.has("max_overlap_barrier_over_radius")) {
     EXPECT_LE(r.meta.conservation.get("max_overlap_barrier_over_radius", 0.0), 0.10) << "grain-barrier overlap";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, HardCases, ::testing::ValuesIn(kCases),
