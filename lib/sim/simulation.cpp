@@ -39,7 +39,6 @@ struct State {
   int shell_steps_max = 0;                  // largest plan so far
   double h_contact = std::numeric_limits<double>::infinity();  // contacts' stable step, last DEM step
   double omega2_contact = 0;                // largest contact omega^2 added to a node, last DEM step
-  std::vector<Vec3> f0, t0;                 // grain external forces before the contact sub-cycle
 };
 
 int n_barrier_nodes(const Model& m) {
@@ -94,16 +93,23 @@ void load_barrier(Model& m, State& s, int per) {
 // mean contact force. Returns true when any grain touched the barrier.
 bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_steps) {
   auto& G = m.grains->grains();
-  m.grains->clear_external();
-  if (!s.Ff.empty())
-    for (size_t i = 0; i < G.size(); ++i) G.f_ext[i] = s.Ff[i], G.t_ext[i] = s.Tf[i];
+  // The external forces start from the fluid's (held over the fluid step), or from zero.
+  const bool fluid_held = s.Ff.size() == G.size();
+  if (fluid_held) {
+    std::copy(s.Ff.begin(), s.Ff.end(), G.f_ext.begin());
+    std::copy(s.Tf.begin(), s.Tf.end(), G.t_ext.begin());
+  } else {
+    m.grains->clear_external();
+  }
   bool touched = false;
   if (m.grain_node) {
     ScopedTimer tm("coupling.grain_barrier");
     const int n = std::max(1, shell_steps);
     const double h = m.dt_dem_s / n;
     if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
-    if (n > 1) s.f0 = G.f_ext, s.t0 = G.t_ext;
+    // The forces before the sub-cycle, for its mean: the fluid's as held, else zero (no copy).
+    const std::vector<Vec3>* f0 = fluid_held ? &s.Ff : nullptr;
+    const std::vector<Vec3>* t0 = fluid_held ? &s.Tf : nullptr;
     double h_contact = std::numeric_limits<double>::infinity(), omega2 = 0;
     for (int j = 0; j < n; ++j) {
       // The grains are held over the sub-cycle: the contact keeps its candidate pairs after the
@@ -125,8 +131,9 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
     s.h_contact = h_contact, s.omega2_contact = omega2;
     if (n > 1)
       for (size_t i = 0; i < G.size(); ++i) {
-        G.f_ext[i] = s.f0[i] + (G.f_ext[i] - s.f0[i]) / n;
-        G.t_ext[i] = s.t0[i] + (G.t_ext[i] - s.t0[i]) / n;
+        const Vec3 fa = f0 ? (*f0)[i] : Vec3::Zero(), ta = t0 ? (*t0)[i] : Vec3::Zero();
+        G.f_ext[i] = fa + (G.f_ext[i] - fa) / n;
+        G.t_ext[i] = ta + (G.t_ext[i] - ta) / n;
       }
   }
   ScopedTimer tm("dem");
