@@ -65,6 +65,10 @@ class FluidGrainCoupling {
   /// resolved grains, the drag of small grains, buoyancy. The caller adds F, T to the grains for
   /// the grain sub-steps of that fluid step. g must be the grains passed to prepare().
   FluidGrainTotals collect(const dem::Grains& g, std::vector<Vec3>& F, std::vector<Vec3>& T);
+  /// The grains were renumbered (dem::System::sort_grains: grain i is now new_of_old[i]); moves
+  /// the per-grain history kept between calls (the previous sampled fluid velocity). Call
+  /// between a collect() and the next prepare().
+  void renumber(const std::vector<int>& new_of_old);
 
   const FluidGrainParams& params() const { return p_; }
   double interior_viscosity_Pa_s() const { return mu_in_; }

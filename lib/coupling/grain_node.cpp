@@ -54,6 +54,7 @@ GrainNodeContact::Slot* GrainNodeContact::find_or_make(int node, int grain) {
 
 void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
   ++n_searches_;
+  must_search_ = false;
   cand_.clear();
   const int n = nv.n;
   // Bounding box of the nodes, grown by one cell.
@@ -132,7 +133,7 @@ GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, doub
   GrainNodeTotals tot;
   ++stamp_;
   if (nv.n == 0) return tot;
-  if (grains_moved || nodes_left_skin(nv)) search(g, nv);
+  if (grains_moved || must_search_ || nodes_left_skin(nv)) search(g, nv);
   for (const auto& pr : cand_) {
     const int gi = pr[0], nd = pr[1];
     const Vec3& xg = g.x[gi];
@@ -219,6 +220,15 @@ void node_normals(int n, const double* x, const double* y, const double* z,
     const double l = std::sqrt(nx[i] * nx[i] + ny[i] * ny[i] + nz[i] * nz[i]);
     if (l > 0) nx[i] /= l, ny[i] /= l, nz[i] /= l;
   }
+}
+
+
+void GrainNodeContact::renumber(const std::vector<int>& new_of_old) {
+  const int n = static_cast<int>(new_of_old.size());
+  for (auto& node : slots_)
+    for (Slot& sl : node)
+      if (sl.grain >= 0 && sl.grain < n) sl.grain = new_of_old[sl.grain];
+  must_search_ = true;
 }
 
 }  // namespace bd::coupling

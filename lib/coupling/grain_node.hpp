@@ -75,6 +75,10 @@ class GrainNodeContact {
   GrainNodeTotals apply(dem::Grains& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
                         double* fz, bool grains_moved = true);
 
+  /// The grains were renumbered (dem::System::sort_grains: grain i is now new_of_old[i]): the
+  /// springs follow their grains and the next apply() searches its candidates again.
+  void renumber(const std::vector<int>& new_of_old);
+
   /// Skin of the candidate search (m): a node-grain pair farther apart than r + skin at the
   /// search cannot touch before a node has moved by the skin.
   double skin_m() const { return skin_m_; }
@@ -104,6 +108,7 @@ class GrainNodeContact {
   bool nodes_left_skin(const NodeView& nv) const;
   double skin_m_;
   long n_searches_ = 0;
+  bool must_search_ = true;  ///< the candidates are stale (first call, renumbered grains)
   std::vector<std::array<int, 2>> cand_;     ///< (grain, node) candidate pairs, search order
   std::vector<double> xs_, ys_, zs_;         ///< node positions at the last search
   std::vector<double> k_node_;  ///< summed contact stiffness per node in this call (0 elsewhere)

@@ -357,7 +357,7 @@ void define_scene_schema(Schema& S) {
       .doc("Axis of a front probe.").SET(probes.back().axis);
   key("probe[].position", T::real, "m").def(0.0).ge(-1e4).le(1e4)
       .doc("Section position along the channel axis.").SET(probes.back().position_m);
-  key("probe[].index", T::integer).def(0L).ge(0).doc("Grain index: grains are numbered in spatial order (x-major cells) when the run is built; the order of the grain snapshots.").SET(probes.back().index);
+  key("probe[].index", T::integer).def(0L).ge(0).doc("Grain index, in the order the grains were generated (that of the grain snapshots).").SET(probes.back().index);
   key("probe[].point", T::vec3, "m").def(Vec3{0, 0, 0}).ge(-1e4).le(1e4)
       .doc("Point for a barrier_node probe.").SET(probes.back().point_m);
 

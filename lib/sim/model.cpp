@@ -148,10 +148,11 @@ void build_grains(Model& m, const scene::Scene& s) {
     for (size_t i = 0; i < gen.r_m.size(); ++i) m.grains->add_grain(gen.x_m[i], gen.r_m[i], 0, v0);
   }
   m.grains->initialise();
-  // Number the grains in spatial order before any module keeps an index (the generator places
-  // them largest first at random points): the DEM's threads then own compact slabs, which
-  // made its two-thread step 40 % cheaper in the coupled draft run (docs/dem.md, "Spatial
-  // order"). Grain probes and snapshots use this numbering.
+  // Number the grains in spatial order (the generator places them largest first at random
+  // points): the DEM's threads then own compact slabs, which made its two-thread step 40 %
+  // cheaper in the coupled draft run (docs/dem.md, "Spatial order"). The run renumbers them again
+  // every grain_sort_interval_steps DEM steps; grain probes and snapshots keep the generation
+  // order (System::ids()).
   m.grains->sort_grains();
   const auto& G = m.grains->grains();
   m.n_grains = static_cast<long>(G.size());

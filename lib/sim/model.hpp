@@ -60,6 +60,9 @@ struct Model {
   // Time stepping: one outer step (the fluid step, or 1 ms without fluid) holds n_sub DEM steps.
   double dt_outer_s = 0, dt_dem_s = 0;
   int n_sub = 1;
+  /// The grains are renumbered in spatial order when the model is built and then at the first
+  /// outer step after every this many DEM steps (0: only at build; docs/dem.md "Spatial order").
+  long grain_sort_interval_steps = 1000;
 
   std::unique_ptr<lbm::Solver> fluid;
   std::unique_ptr<dem::System> grains;

@@ -216,7 +216,7 @@ void Recorder::sample(double t, const Vec3& F, double Fn) {
     if (p.kind == "front") v = fs.front_x_m;
     else if (p.kind == "barrier_force") v = F.x();
     else if (p.kind == "grain" && m_.grains && p.index < static_cast<long>(m_.grains->n_grains()))
-      v = m_.grains->grains().v[p.index].norm();
+      v = m_.grains->grains().v[m_.grains->index_of_id(static_cast<int>(p.index))].norm();
     else if (p.kind == "barrier_node" && m_.shell) {
       const auto& M = m_.shell->mesh();
       const int best = probe_node_[pi];
@@ -268,7 +268,9 @@ void Recorder::snapshot(double t) {
     io::GrainSnapshot g;
     g.t_s = t;
     const auto& G = m_.grains->grains();
-    for (size_t i = 0; i < G.size(); ++i) {
+    // in the order the grains were generated, whatever their present numbering
+    for (size_t id = 0; id < G.size(); ++id) {
+      const int i = m_.grains->index_of_id(static_cast<int>(id));
       if (!G.active[i]) continue;
       g.positions_m.insert(g.positions_m.end(), {G.x[i].x(), G.x[i].y(), G.x[i].z()});
       g.velocity_m_s.insert(g.velocity_m_s.end(), {G.v[i].x(), G.v[i].y(), G.v[i].z()});

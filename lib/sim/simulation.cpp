@@ -26,6 +26,7 @@ namespace {
 /// Working state of the loop (allocated once).
 struct State {
   std::vector<Vec3> Ff, Tf;                 // fluid force/torque on each grain, held over an outer step
+  long dem_steps_since_sort = 0;            // DEM steps since the grains were last renumbered
   std::vector<double> nfx, nfy, nfz;        // grain forces on barrier nodes, summed over sub-steps
   std::vector<double> nx, ny, nz;           // barrier node normals
   Vec3 impulse = Vec3::Zero();              // grain -> barrier impulse since the last sample
@@ -138,6 +139,7 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
   }
   ScopedTimer tm("dem");
   m.grains->step(m.dt_dem_s);
+  ++s.dem_steps_since_sort;
   return touched;
 }
 
@@ -179,6 +181,16 @@ int plan_shell_steps(const Model& m, State& s) {
 }
 
 void outer_step(Model& m, State& s) {
+  // Renumber the grains in spatial order now and then (the debris mixes the slabs of the last
+  // order); every module that keeps a grain index follows the permutation. Ff/Tf are set again
+  // below before they are used.
+  if (m.grains && m.grain_sort_interval_steps > 0 && s.dem_steps_since_sort >= m.grain_sort_interval_steps) {
+    ScopedTimer tm("dem");
+    const std::vector<int>& p = m.grains->sort_grains();
+    if (m.fluid_grain) m.fluid_grain->renumber(p);
+    if (m.grain_node) m.grain_node->renumber(p);
+    s.dem_steps_since_sort = 0;
+  }
   // Fluid-grain exchange in two halves: targets and drag set before the fluid step, the forces
   // the fluid actually received read back after it (the reaction is known only then).
   if (m.fluid_grain) { ScopedTimer tm("coupling.fluid_grain"); m.fluid_grain->prepare(m.grains->grains()); }

@@ -195,3 +195,58 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
   EXPECT_GT(held.n_searches(), 1);  // the nodes left the skin, so the held contact searched again
   EXPECT_GT(full.apply(G, a.view(), 1e-5, nullptr, nullptr, nullptr).n_contacts, 0);
 }
+
+// Renumbered grains (dem::System::sort_grains, docs/dem.md "Spatial order"): the contact's
+// springs (tangential elongation of each grain-node pair) must follow their grains. Two copies of
+// the same grains and nodes, one renumbered half way; the grain forces by add_grain number and
+// the node forces must stay equal up to the order of summation (1e-9 relative). Without the
+// renumbering of the springs, the copies differ at the order of the tangential forces.
+TEST(GrainNode, SpringsFollowRenumberedGrains) {
+  dem::Material m;
+  m.E_Pa = 1e8;
+  m.friction_mu = 0.8;
+  dem::Config cfg;
+  cfg.threads = 1;
+  cfg.integrator = "verlet";
+  dem::System a_sys(cfg, {m}), b_sys(cfg, {m});
+  const double r = 0.2;
+  for (dem::System* s : {&a_sys, &b_sys}) {
+    for (int j = 4; j >= 0; --j)  // y-major, so that the x-major sort moves them
+      for (int i = 0; i < 5; ++i) s->add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+    s->initialise();
+    for (size_t i = 0; i < s->n_grains(); ++i) s->grains().v[i] = Vec3(0.3 + 0.05 * i, -0.2, -0.1);
+  }
+  NodeGrid a(1.2, 0.1, 0.0), b(1.2, 0.1, 0.0);
+  const coupling::GrainNodeParams p = params_for(m, r);
+  coupling::GrainNodeContact ca(a.view().n, r, p), cb(b.view().n, r, p);
+  const int n = a.view().n;
+  std::vector<double> fa(3 * n), fb(3 * n);
+  double worst_g = 0.0, worst_n = 0.0, scale = 0.0;
+  for (int step = 0; step < 30; ++step) {
+    for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0005 * step;
+    if (step == 15) {
+      const std::vector<int> perm = b_sys.sort_grains();
+      int moved = 0;
+      for (size_t i = 0; i < perm.size(); ++i) moved += perm[i] != static_cast<int>(i);
+      ASSERT_GT(moved, 10);
+      cb.renumber(perm);
+    }
+    a_sys.clear_external();
+    b_sys.clear_external();
+    std::fill(fa.begin(), fa.end(), 0.0);
+    std::fill(fb.begin(), fb.end(), 0.0);
+    ca.apply(a_sys.grains(), a.view(), 1e-4, fa.data(), fa.data() + n, fa.data() + 2 * n, true);
+    cb.apply(b_sys.grains(), b.view(), 1e-4, fb.data(), fb.data() + n, fb.data() + 2 * n, true);
+    for (size_t id = 0; id < a_sys.n_grains(); ++id) {
+      const Vec3& f1 = a_sys.grains().f_ext[id];
+      const Vec3& f2 = b_sys.grains().f_ext[b_sys.index_of_id(static_cast<int>(id))];
+      scale = std::max(scale, f1.norm());
+      worst_g = std::max(worst_g, (f1 - f2).norm());
+    }
+    for (int i = 0; i < 3 * n; ++i) worst_n = std::max(worst_n, std::abs(fa[i] - fb[i]));
+  }
+  EXPECT_GT(ca.n_springs(), 10);  // tangential history in use
+  EXPECT_GT(scale, 10.0);
+  EXPECT_LT(worst_g, 1e-9 * scale);
+  EXPECT_LT(worst_n, 1e-9 * scale);
+}

@@ -1,0 +1,52 @@
+// Grains renumbered during a coupled run (sim: Model::grain_sort_interval_steps; docs/dem.md
+// "Spatial order"). Every module that keeps a grain index between steps follows the
+// permutation: the DEM's own state, the fluid-grain coupling's previous fluid velocity of each
+// drag-coupled grain, the grain-node springs; the snapshots keep the generation order. So a run
+// renumbered at every fluid step and one never renumbered after the build must give the same
+// flow up to the order of force summation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/log.hpp"
+#include "scene/catalog.hpp"
+#include "scene/load.hpp"
+#include "sim/model.hpp"
+#include "sim/simulation.hpp"
+
+using namespace bd;
+
+namespace {
+const std::string kRoot = BD_SOURCE_DIR;
+
+io::Result run_with_interval(long interval, double t_end) {
+  static const scene::Catalog cat = scene::Catalog::load(kRoot + "/catalogs/barriers.toml");
+  const auto sc = scene::load_scene(kRoot + "/catalogs/cases/standard.toml",
+                                    {"barrier.catalog_id=\"paper-net\"", "numerics.quality=\"draft\"", "numerics.threads=1",
+                                     "output.snapshots=[0.0, 0.3]"}, &cat);
+  sim::Model m = sim::build_model(sc, cat, 1);
+  m.grain_sort_interval_steps = interval;
+  sim::RunOptions o;
+  o.progress = false;
+  o.end_time_s = t_end;
+  return sim::run(m, o);
+}
+}  // namespace
+
+TEST(GrainOrder, RenumberingDuringTheRunLeavesTheFlowUnchanged) {
+  log::ScopedLevel quiet(log::Level::warn);
+  const double t_end = 0.32;  // wet block released, grains drag-coupled to the fluid
+  const io::Result a = run_with_interval(0, t_end), b = run_with_interval(1, t_end);
+  ASSERT_EQ(a.grain_snapshots.size(), 2u);
+  ASSERT_EQ(a.grain_snapshots.size(), b.grain_snapshots.size());
+  const auto& pa = a.grain_snapshots.back().positions_m;
+  const auto& pb = b.grain_snapshots.back().positions_m;
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < pa.size(); ++k) worst = std::max(worst, std::abs(pa[k] - pb[k]));
+  std::printf("largest position difference at t = %.2f s: %.3g m\n", a.grain_snapshots.back().t_s, worst);
+  EXPECT_LT(worst, 1e-6);
+}
