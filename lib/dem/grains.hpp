@@ -13,7 +13,8 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "flat double views of Vec3 arr
 
 /// One contiguous array per attribute, all of length size(). SI units. Grains are never erased;
 /// removed grains get active = 0. Indices change only in System::sort_grains(), which the owner
-/// calls (the coupled model once, before any module keeps an index).
+/// calls (the coupled model when built and every 1000 DEM steps; its modules that keep grain
+/// indices follow the returned permutation).
 struct Grains {
   std::vector<Vec3> x;      ///< centre position [m]
   std::vector<Vec3> v;      ///< velocity [m/s]
