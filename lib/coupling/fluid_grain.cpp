@@ -256,12 +256,9 @@ FluidGrainTotals FluidGrainCoupling::collect(const dem::Grains& g, std::vector<V
   return tot;
 }
 
-
 void FluidGrainCoupling::renumber(const std::vector<int>& new_of_old) {
   if (uf_prev_.size() != new_of_old.size()) return;  // no history yet (or another grain set)
-  std::vector<Vec3> u(uf_prev_.size());
-  for (std::size_t i = 0; i < new_of_old.size(); ++i) u[new_of_old[i]] = uf_prev_[i];
-  uf_prev_.swap(u);
+  dem::renumber_array(uf_prev_, new_of_old, renumber_scratch_);
 }
 
 }  // namespace bd::coupling

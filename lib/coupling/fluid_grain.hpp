@@ -126,6 +126,7 @@ class FluidGrainCoupling {
   // period 2 and growing to 0.3 lattice speed at t = 3.6 s); the two-step mean has a zero at that
   // frequency (docs/coupling.md).
   std::vector<Vec3> uf_prev_;
+  std::vector<Vec3> renumber_scratch_;  // storage of renumber()
   FluidGrainTotals counts_;            // counts of prepare()
 };
 

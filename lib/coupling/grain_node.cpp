@@ -222,7 +222,6 @@ void node_normals(int n, const double* x, const double* y, const double* z,
   }
 }
 
-
 void GrainNodeContact::renumber(const std::vector<int>& new_of_old) {
   const int n = static_cast<int>(new_of_old.size());
   for (auto& node : slots_)

@@ -38,4 +38,13 @@ struct Grains {
   std::size_t size() const { return x.size(); }
 };
 
+/// Moves a per-grain array along with a renumbering of the grains (System::sort_grains): entry i
+/// goes to position new_of_old[i]. `scratch` is swapped in, so its storage is reused next time.
+template <class T>
+void renumber_array(std::vector<T>& a, const std::vector<int>& new_of_old, std::vector<T>& scratch) {
+  scratch.resize(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) scratch[new_of_old[i]] = a[i];
+  a.swap(scratch);
+}
+
 }  // namespace bd::dem

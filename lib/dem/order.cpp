@@ -10,16 +10,6 @@
 
 namespace bd::dem {
 
-namespace {
-template <class T>
-void permute_array(std::vector<T>& a, const std::vector<int>& old_of_new, std::vector<T>& scratch) {
-  const std::size_t n = old_of_new.size();
-  scratch.resize(n);
-  for (std::size_t k = 0; k < n; ++k) scratch[k] = a[old_of_new[k]];
-  a.swap(scratch);
-}
-}  // namespace
-
 const std::vector<int>& System::sort_grains() {
   initialise();
   const int n = static_cast<int>(g_.size());
@@ -53,38 +43,27 @@ const std::vector<int>& System::sort_grains() {
     sort_key_[i] = {key, i};
   }
   std::sort(sort_key_.begin(), sort_key_.end());  // ties by old index: deterministic
-  std::vector<int>& old_of_new = index_of_id_;    // reused below; rebuilt from id_ at the end
-  old_of_new.resize(n);
-  for (int k = 0; k < n; ++k) {
-    old_of_new[k] = sort_key_[k].second;
-    new_of_old_[sort_key_[k].second] = k;
-  }
+  for (int k = 0; k < n; ++k) new_of_old_[sort_key_[k].second] = k;
+  const std::vector<int>& p = new_of_old_;
 
   Grains& g = g_;
   for (auto* a : {&g.x, &g.v, &g.w, &g.f, &g.t, &g.f_ext, &g.t_ext, &g.a, &g.x3, &g.x4, &g.x5, &g.wd, &g.w2, &g.w3})
-    permute_array(*a, old_of_new, sort_v3_);
-  for (auto* a : {&g.r, &g.m, &g.inv_m, &g.inv_I}) permute_array(*a, old_of_new, sort_d_);
-  {
-    std::vector<uint8_t> tmp;
-    permute_array(g.mat, old_of_new, tmp);
-    permute_array(g.active, old_of_new, tmp);
-  }
-  {
-    std::vector<int> tmp;
-    permute_array(id_, old_of_new, tmp);
-  }
+    renumber_array(*a, p, sort_v3_);
+  for (auto* a : {&g.r, &g.m, &g.inv_m, &g.inv_I}) renumber_array(*a, p, sort_d_);
+  renumber_array(g.mat, p, sort_u8_);
+  renumber_array(g.active, p, sort_u8_);
+  renumber_array(id_, p, sort_i_);
   // flat 3-per-grain arrays and the wall springs [wall * n + i]
-  sort_d_.resize(3 * static_cast<std::size_t>(n));
   for (auto* a : {&inv_m3_, &inv_I3_}) {
-    for (int k = 0; k < n; ++k)
-      for (int c = 0; c < 3; ++c) sort_d_[3 * k + c] = (*a)[3 * old_of_new[k] + c];
+    sort_d_.resize(a->size());
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) sort_d_[3 * p[i] + c] = (*a)[3 * i + c];
     a->swap(sort_d_);
-    sort_d_.resize(3 * static_cast<std::size_t>(n));
   }
   sort_v3_.resize(n);
   for (std::size_t iw = 0; iw < walls_.size(); ++iw) {
     Vec3* sp = wall_spring_.data() + iw * n;
-    for (int k = 0; k < n; ++k) sort_v3_[k] = sp[old_of_new[k]];
+    for (int i = 0; i < n; ++i) sort_v3_[p[i]] = sp[i];
     std::copy(sort_v3_.begin(), sort_v3_.end(), sp);
   }
   nl_.permute(new_of_old_);
@@ -147,9 +126,10 @@ void NeighborList::permute(const std::vector<int>& new_of_old) {
   std::swap(row, old_row_);
   std::swap(col, old_col_);
   std::swap(spring, old_spring_);
-  std::vector<Vec3> xr(x_ref_.size());
-  for (int i = 0; i < n && static_cast<std::size_t>(i) < x_ref_.size(); ++i) xr[new_of_old[i]] = x_ref_[i];
-  x_ref_.swap(xr);
+  // old_spring_ now holds the springs before the renaming, which nothing reads again (the next
+  // build swaps the list out first): scratch for x_ref.
+  if (x_ref_.size() == new_of_old.size()) renumber_array(x_ref_, new_of_old, old_spring_);
+  else built_ = false;
 }
 
 }  // namespace bd::dem

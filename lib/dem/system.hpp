@@ -180,6 +180,8 @@ class System {
   std::vector<std::pair<std::int64_t, int>> sort_key_;  // scratch of sort_grains
   std::vector<Vec3> sort_v3_;                           // scratch of sort_grains
   std::vector<double> sort_d_;
+  std::vector<uint8_t> sort_u8_;
+  std::vector<int> sort_i_;
   long n_sorts_ = 0;
   bool force_rebuild_ = true;
   double gear_k_[6] = {0, 0, 0, 0, 0, 0}, gear_q_[3] = {0, 0, 0}, kick_h_ = 0.0;
