@@ -4,6 +4,7 @@ add_library(bd_shell
   mesh.cpp
   mechanics.cpp
   shell.cpp
+  force_threads.cpp
   tangent.cpp
   implicit.cpp
   bench.cpp

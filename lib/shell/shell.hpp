@@ -299,7 +299,7 @@ class Shell {
     double block_s = 0.0;           // time of the current probe block so far
     double best_s[2] = {0.0, 0.0};  // shortest block per mode in this probe (0: none yet)
     int use = -1;            // 0 serial, 1 threaded, -1 not chosen yet
-    int probes = 0, switches = 0;
+    int probes = 0;
   };
   mutable ThreadChoice choice_;
   /// The mode of the next evaluation (true: threaded); runs the probes.
