@@ -108,9 +108,6 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
     const int n = std::max(1, shell_steps);
     const double h = m.dt_dem_s / n;
     if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
-    // The forces before the sub-cycle, for its mean: the fluid's as held, else zero (no copy).
-    const std::vector<Vec3>* f0 = fluid_held ? &s.Ff : nullptr;
-    const std::vector<Vec3>* t0 = fluid_held ? &s.Tf : nullptr;
     double h_contact = std::numeric_limits<double>::infinity(), omega2 = 0;
     for (int j = 0; j < n; ++j) {
       // The grains are held over the sub-cycle: the contact keeps its candidate pairs after the
@@ -130,9 +127,9 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
       }
     }
     s.h_contact = h_contact, s.omega2_contact = omega2;
-    if (n > 1)
+    if (n > 1)  // mean over the sub-cycle of the contact part; the part before it is the fluid's
       for (size_t i = 0; i < G.size(); ++i) {
-        const Vec3 fa = f0 ? (*f0)[i] : Vec3::Zero(), ta = t0 ? (*t0)[i] : Vec3::Zero();
+        const Vec3 fa = fluid_held ? s.Ff[i] : Vec3::Zero(), ta = fluid_held ? s.Tf[i] : Vec3::Zero();
         G.f_ext[i] = fa + (G.f_ext[i] - fa) / n;
         G.t_ext[i] = ta + (G.t_ext[i] - ta) / n;
       }
