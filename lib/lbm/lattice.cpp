@@ -380,9 +380,13 @@ void Lattice<T>::sample_lu(std::int64_t c, double& rho, Vec3& u, double& fill) c
 
 template <class T>
 double Lattice<T>::mass_lu() const {
+  // One running sum in brick order, on one thread: the fluid mass sets the barrier position
+  // (debris centre of mass), so a threaded reduction with a dynamic schedule made two runs of
+  // one scene on two threads place the barrier one rounding apart and the chaotic run then
+  // diverge (docs/lbm.md, "Reproducible on two threads"). Called at set-up and at the output
+  // cadence only.
   double s = 0.0;
   const int na = int(active_.size());
-#pragma omp parallel for reduction(+ : s) schedule(dynamic, 4) if (na >= 64)
   for (int a = 0; a < na; ++a) {
     const int b = active_[a];
     const int i0 = (b % nbx_) * BX, j0 = ((b / nbx_) % nby_) * BY, k0 = (b / (nbx_ * nby_)) * BZ;

@@ -260,6 +260,13 @@ class Lattice final : public LatticeBase {
   double pool_ = 0.0;
   // conversion scratch (reserved once; cleared each step, no per-step allocation after warm-up)
   std::vector<std::vector<std::int64_t>> th_fill_, th_empty_, th_iface_;
+  // Per thread of the sweep, one entry per work unit it collided: {unit, start of the unit's
+  // cells in th_fill_, in th_empty_}; merge_conversion_lists() orders the lists by unit with them.
+  std::vector<std::vector<std::array<std::int64_t, 3>>> th_unit_;
+  std::vector<std::int64_t> merged_fill_, merged_empty_;
+  std::vector<std::size_t> merge_pos_;
+  std::vector<double> unit_sums_;  // per work unit: outflow mass, film-limit count and energy (threaded sweep)
+  void merge_conversion_lists();
   std::vector<std::int64_t> new_iface_, nb_scratch_;
 };
 

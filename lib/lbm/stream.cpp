@@ -35,16 +35,36 @@ void Lattice<T>::stream_collide() {
       th_empty_.resize(nt);
       th_iface_.resize(nt);
     }
+    th_unit_.resize(th_fill_.size());
     for (std::size_t t = 0; t < th_fill_.size(); ++t) {
       th_fill_[t].clear();
       th_empty_[t].clear();
       th_iface_[t].clear();
+      th_unit_[t].clear();
     }
   }
+  const bool mark_units = free_surface_ && th_fill_.size() > 1;
+  // Threaded, the outflow mass and the film limit's energy are summed per unit and then in unit
+  // order (a reduction over the dynamic schedule's threads would add them in a different order
+  // every run); on one thread as one running sum, as before.
+  const bool per_unit = na >= 64 && omp_get_max_threads() > 1;
+  if (per_unit) unit_sums_.assign(std::size_t(3) * nu, 0.0);
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int u = 0; u < nu; ++u) {
     const int a0 = units_[u][0], cnt = units_[u][1], ny = units_[u][2];
     const int b0 = active_[a0];
+    struct UnitSums {  // the unit's own sums, stored at every exit of the loop body
+      double o = 0, n = 0, e = 0, *dst = nullptr;
+      ~UnitSums() { if (dst) dst[0] = o, dst[1] = n, dst[2] = e; }
+    } us;
+    if (per_unit) us.dst = &unit_sums_[std::size_t(3) * u];
+    double& o_ = per_unit ? us.o : out;
+    double& n_ = per_unit ? us.n : lim_n;
+    double& e_ = per_unit ? us.e : lim_e;
+    if (mark_units) {
+      const int tid = omp_get_thread_num();
+      th_unit_[tid].push_back({u, std::int64_t(th_fill_[tid].size()), std::int64_t(th_empty_[tid].size())});
+    }
     if (!aa_ && walls) {
       // Wall links of the unit's bricks (lattice.cpp, step): a link's wall slot is read only by
       // the pull of its cell, which lies in the brick, and src_ is not written in the sweep.
@@ -52,7 +72,7 @@ void Lattice<T>::stream_collide() {
         for (int x = 0; x < cnt; ++x) fill_brick_walls(b0 + r * nbx_ + x);
     }
     if (!brick_fast_[b0]) {
-      out += collide_brick_general(b0, lim_n, lim_e);
+      o_ += collide_brick_general(b0, n_, e_);
       continue;
     }
     bool tgt = false;  // bricks holding velocity targets take the general path
@@ -73,15 +93,54 @@ void Lattice<T>::stream_collide() {
           collide_run_fast(br + x, e - x, 1);
           x = e;
         } else {
-          out += collide_brick_general(br + x, lim_n, lim_e);
+          o_ += collide_brick_general(br + x, n_, e_);
           ++x;
         }
       }
     }
   }
+  if (mark_units) merge_conversion_lists();
+  if (per_unit) {
+    out = lim_n = lim_e = 0.0;
+    for (int u = 0; u < nu; ++u) {
+      out += unit_sums_[3 * u], lim_n += unit_sums_[3 * u + 1], lim_e += unit_sums_[3 * u + 2];
+    }
+  }
   mass_out_ += out;
   film_limited_ += std::int64_t(lim_n);
   film_energy_lu_ += lim_e;
+}
+
+// The conversion lists in the order of a one-thread sweep (by work unit): the dynamic schedule
+// decides which thread collides a unit, and the free-surface update adds the excess mass of the
+// converted cells into shared neighbours in list order, so lists taken in thread order made two
+// runs of the same scene on two threads differ in the last bits (and the chaotic flow then more).
+// Each thread's units come in increasing order, so this is a merge; the cells of one unit keep
+// their order. Afterwards thread 0's lists hold every cell and the others are empty.
+template <class T>
+void Lattice<T>::merge_conversion_lists() {
+  const std::size_t nt = th_fill_.size();
+  merged_fill_.clear();
+  merged_empty_.clear();
+  merge_pos_.assign(nt, 0);
+  for (;;) {
+    std::size_t best = nt;
+    for (std::size_t t = 0; t < nt; ++t)
+      if (merge_pos_[t] < th_unit_[t].size() &&
+          (best == nt || th_unit_[t][merge_pos_[t]][0] < th_unit_[best][merge_pos_[best]][0]))
+        best = t;
+    if (best == nt) break;
+    const auto& marks = th_unit_[best];
+    const std::size_t k = merge_pos_[best]++;
+    const bool last = k + 1 == marks.size();
+    const std::int64_t f1 = last ? std::int64_t(th_fill_[best].size()) : marks[k + 1][1];
+    const std::int64_t e1 = last ? std::int64_t(th_empty_[best].size()) : marks[k + 1][2];
+    merged_fill_.insert(merged_fill_.end(), th_fill_[best].begin() + marks[k][1], th_fill_[best].begin() + f1);
+    merged_empty_.insert(merged_empty_.end(), th_empty_[best].begin() + marks[k][2], th_empty_[best].begin() + e1);
+  }
+  for (std::size_t t = 0; t < nt; ++t) th_fill_[t].clear(), th_empty_[t].clear();
+  th_fill_[0].swap(merged_fill_);
+  th_empty_[0].swap(merged_empty_);
 }
 
 template <class T>

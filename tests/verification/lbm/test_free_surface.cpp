@@ -2,7 +2,11 @@
 // Martin & Moyce (1952).
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "cases.hpp"
 
@@ -190,3 +194,47 @@ INSTANTIATE_TEST_SUITE_P(Precision, DamBreak,
 
 // The standing gravity wave runs under the long label (tests/long/lbm/test_gravity_wave.cpp):
 // it needs a 128-cell wavelength to meet the 2 % tolerance (docs/lbm.md).
+
+// Free surface on two threads gives the one-thread numbers bit for bit (lib/lbm/stream.cpp,
+// merge_conversion_lists; lattice.cpp, mass_lu). The sweep hands its work units to the threads by
+// a dynamic schedule; the cells it lists for conversion, and the fluid mass, used to be collected
+// in thread order, and the free-surface update adds the excess mass of converted cells into
+// shared neighbours in list order, so two runs of one scene on two threads differed in the last
+// bits from the first conversion on (and the coupled, chaotic run then visibly; the barrier
+// position, from the fluid mass, one rounding apart). A 3D dam break with enough active bricks
+// (>= 64) for the threaded sweep, 150 steps.
+TEST(FreeSurface, TwoThreadsGiveTheOneThreadNumbersBitForBit) {
+  Quiet q;
+  const int a = 20;
+  FluidConfig c = dam_break(a, 2e-5, "float", "newtonian");
+  c.geometry.hi_m = Vec3(5 * a, 2 * a, 2.5 * a);
+  c.geometry.faces = {Face::free_slip, Face::free_slip, Face::free_slip,
+                      Face::free_slip, Face::free_slip, Face::open};
+  c.initial_fluid = {{Vec3::Zero(), Vec3(a, 2 * a, 2 * a)}};
+  const int keep = omp_get_max_threads();
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    auto s = std::make_unique<Solver>(c);
+    for (int n = 0; n < 150; ++n) s->step();
+    return s;
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(keep);
+  const auto d = one->dims();
+  long differ = 0, iface = 0;
+  for (int k = 0; k < d[2]; ++k)
+    for (int j = 0; j < d[1]; ++j)
+      for (int i = 0; i < d[0]; ++i) {
+        const std::int64_t cell = one->cell(i, j, k);
+        differ += one->cell_type(cell) != two->cell_type(cell) || one->fill(cell) != two->fill(cell) ||
+                  one->density_lu(cell) != two->density_lu(cell) ||
+                  one->velocity_m_s(cell) != two->velocity_m_s(cell);
+        iface += one->cell_type(cell) == CellType::interface;
+      }
+  std::printf("two-thread dam break: %ld of %ld cells differ from one thread after 150 steps (%ld interface); "
+              "mass %.17g / %.17g lu\n", differ, long(d[0]) * d[1] * d[2], iface, one->fluid_mass_lu(),
+              two->fluid_mass_lu());
+  EXPECT_GT(iface, 0);
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(one->fluid_mass_lu(), two->fluid_mass_lu());
+}
