@@ -157,7 +157,15 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
   }
   thr_[tid].max_ov = maxov;
   thr_[tid].contacts = ncont;
+  if (fin == Finish::deferred) return;  // one thread: finish_step() reduces
 #pragma omp barrier
+  reduce_finish(tid, fin);
+}
+
+void System::reduce_finish(int tid, Finish fin) { reduce_finish(tid, split_[tid], split_[tid + 1], fin); }
+
+void System::reduce_finish(int tid, long own_begin, long own_end, Finish fin) {
+  const uint8_t* __restrict act = g_.active.data();
   // reduction over the thread buffers, gravity, external forces; then the integrator's finish.
   // Each thread reduces and finishes its own grains, so no barrier is needed between the two.
   // A buffer entry outside [split_[q], acc_end_[q]) was not written this step and is skipped

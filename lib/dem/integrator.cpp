@@ -14,7 +14,7 @@
 
 namespace bd::dem {
 
-void System::gear_step(double dt) {
+void System::gear_step(double dt, bool defer) {
   Grains& g = g_;
   const long n = static_cast<long>(g.size());
   const int nthr = n_threads_;
@@ -96,12 +96,12 @@ void System::gear_step(double dt) {
     thr_[tid].step2 = step2;
     thr_[tid].step_i = step_i;
 #pragma omp barrier
-    if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::gear_correct);
+    if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, defer ? Finish::deferred : Finish::gear_correct);
   }
   post_force_checks(dt);
 }
 
-void System::verlet_step(double dt) {
+void System::verlet_step(double dt, bool defer) {
   Grains& g = g_;
   const int nthr = n_threads_;
   if (!gear_started_) {
@@ -138,7 +138,7 @@ void System::verlet_step(double dt) {
     thr_[tid].step2 = step2;
     thr_[tid].step_i = step_i;
 #pragma omp barrier
-    if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, Finish::verlet_kick);
+    if (rebuild_in_region(nthr)) force_region_dispatch(dt, tid, nthr, defer ? Finish::deferred : Finish::verlet_kick);
   }
   post_force_checks(dt);
 }

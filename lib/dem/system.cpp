@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -254,6 +255,57 @@ void System::step(double dt_s) {
   t_s_ += dt_s;
   last_dt_ = dt_s;
   apply_outflows();
+}
+
+void System::begin_step(double dt_s) {
+  if (!initialised_) initialise();
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw InputError({{"", "dem.dt_s", std::to_string(dt_s), "must be > 0 s"}});
+  if (n_threads_ != 1 || step_pending_)
+    throw std::logic_error("dem::System::begin_step needs one DEM thread and no step pending");
+  if (integ_ == IntegratorKind::gear) gear_step(dt_s, true);
+  else verlet_step(dt_s, true);
+  step_pending_ = true;
+  pending_dt_ = dt_s;
+}
+
+void System::finish_step() {
+  finish_grains(0, static_cast<long>(g_.size()));
+  end_step();
+}
+
+void System::finish_grains(long begin, long end) {
+  if (!step_pending_) throw std::logic_error("dem::System::finish_grains without begin_step");
+  begin = std::max(0L, begin), end = std::min(static_cast<long>(g_.size()), end);
+  if (begin < end) reduce_finish(0, begin, end, integ_ == IntegratorKind::gear ? Finish::gear_correct : Finish::verlet_kick);
+}
+
+void System::end_step() {
+  if (!step_pending_) throw std::logic_error("dem::System::end_step without begin_step");
+  step_pending_ = false;
+  t_s_ += pending_dt_;
+  last_dt_ = pending_dt_;
+  apply_outflows();
+}
+
+void System::set_threads(int n) {
+  if (!initialised_) initialise();
+  n = std::max(1, n);
+  if (n == n_threads_) return;
+  if (step_pending_) throw std::logic_error("dem::System::set_threads with a step pending");
+  int team = n;
+  if (n > 1) {
+#pragma omp parallel num_threads(n)
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  n_threads_ = team;
+  const std::size_t ng = g_.size();
+  fbuf_.assign(n_threads_, std::vector<Vec3>(ng, Vec3::Zero()));
+  tbuf_.assign(n_threads_, std::vector<Vec3>(ng, Vec3::Zero()));
+  thr_.assign(n_threads_, ThreadStats{});
+  compute_splits();
+  log::debug("dem: now ", n_threads_, " thread(s)");
 }
 
 void System::substeps(int n, double dt_s) {

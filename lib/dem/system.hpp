@@ -84,6 +84,23 @@ class System {
   void step(double dt_s);
   /// n steps of dt_s each (sub-stepping inside a larger outer step of n*dt_s).
   void substeps(int n, double dt_s);
+  /// step() in two halves, for a caller that computes the external forces while the DEM
+  /// computes its own (the coupled loop's barrier sub-cycle on the other thread, docs/coupling.md
+  /// "Barrier and grains concurrently"): begin_step(dt) predicts and evaluates the grain-grain
+  /// and grain-wall forces and reads neither f_ext nor t_ext; finish_step() adds gravity and the
+  /// external forces and completes the step, so begin_step + finish_step is step() exactly.
+  /// begin_step needs one DEM thread (set_threads(1)); x, v and w change during it.
+  void begin_step(double dt_s);
+  void finish_step();
+  /// finish_step() in parts: finish_grains() adds the external forces of grains [begin, end)
+  /// and completes their step (any order of disjoint ranges, each grain once), end_step() then
+  /// closes the step; finish_grains(0, n) + end_step() is finish_step().
+  void finish_grains(long begin, long end);
+  void end_step();
+  /// Changes the number of threads of the DEM's own regions after initialise() (re-splits the
+  /// grains; the motion changes only by the order of force summation).
+  void set_threads(int n);
+  int n_threads() const { return n_threads_; }
   /// Zeroes f_ext and t_ext of all grains.
   void clear_external();
 
@@ -133,10 +150,16 @@ class System {
 
  private:
   /// What the per-grain reduction loop of a force evaluation does after summing f and t.
-  enum class Finish { none, gear_correct, verlet_kick };
+  /// `deferred`: stop after the contact forces (one thread; finish_step() reduces).
+  enum class Finish { none, gear_correct, verlet_kick, deferred };
   void apply_outflows();
-  void gear_step(double dt);
-  void verlet_step(double dt);
+  void gear_step(double dt, bool defer = false);
+  void verlet_step(double dt, bool defer = false);
+  /// The per-grain reduction of a force evaluation over the thread's own grains (buffers,
+  /// gravity, external forces) and the integrator's finish `fin`.
+  void reduce_finish(int tid, Finish fin);
+  /// The same over grains [begin, end) of thread tid's own range.
+  void reduce_finish(int tid, long begin, long end, Finish fin);
   /// Inside a parallel region: displacement check (per-thread maxima already stored) and, when
   /// needed, the threads rebuild the list together. Returns false when a position is not finite.
   bool rebuild_in_region(int nthr);
@@ -193,6 +216,8 @@ class System {
   double last_dt_ = 0.0;
   bool initialised_ = false;
   bool gear_started_ = false;
+  bool step_pending_ = false;  // begin_step() done, finish_step() due
+  double pending_dt_ = 0.0;
   int n_threads_ = 1;
   Diagnostics diag_;
 };

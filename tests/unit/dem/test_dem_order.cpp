@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -113,3 +114,41 @@ TEST_P(SpatialOrderMotion, SortedCopyMovesLikeTheUnsorted) {
 INSTANTIATE_TEST_SUITE_P(IntegratorsThreads, SpatialOrderMotion,
                          ::testing::Values(std::make_tuple(std::string("gear"), 1), std::make_tuple(std::string("verlet"), 1),
                                            std::make_tuple(std::string("gear"), 2)));
+
+// step() in halves (System::begin_step / finish_grains / end_step, used by the coupled loop to
+// run the barrier's sub-cycle beside the DEM's forces): the same numbers as step(), whatever the
+// order of the finished ranges; begin_step reads no external force, so one set after it counts.
+TEST(SplitStep, HalvesInAnyRangeOrderGiveTheStepBitForBit) {
+  for (const std::string integ : {"gear", "verlet"}) {
+    System a = pile(integ, 1), b = pile(integ, 1);
+    const long n = static_cast<long>(a.n_grains());
+    for (int k = 0; k < 200; ++k) {
+      const Vec3 push(0.0, 0.0, 5.0 * (k % 7));  // an external force that changes every step
+      a.clear_external();
+      for (long i = 0; i < n; i += 3) a.grains().f_ext[i] = push;
+      a.step(a.dt());
+      b.clear_external();
+      b.begin_step(b.dt());
+      for (long i = 0; i < n; i += 3) b.grains().f_ext[i] = push;  // set after the forces
+      const long lo = (37 * k) % n, hi = std::min(n, lo + 41);
+      b.finish_grains(hi, n);
+      b.finish_grains(lo, hi);
+      b.finish_grains(0, lo);
+      b.end_step();
+    }
+    long differ = 0;
+    for (long i = 0; i < n; ++i)
+      differ += a.grains().x[i] != b.grains().x[i] || a.grains().v[i] != b.grains().v[i] ||
+                a.grains().w[i] != b.grains().w[i];
+    EXPECT_EQ(differ, 0) << integ;
+    EXPECT_EQ(a.time_s(), b.time_s());
+    EXPECT_GT(a.diagnostics().n_contacts, 300) << integ;
+    // set_threads: a two-thread system switched to one thread steps on (different summation
+    // order, so not compared bit for bit); begin_step refuses more than one thread.
+    System c = pile(integ, 2);
+    EXPECT_THROW(c.begin_step(c.dt()), std::logic_error);
+    c.set_threads(1);
+    EXPECT_EQ(c.n_threads(), 1);
+    EXPECT_NO_THROW({ c.begin_step(c.dt()); c.finish_step(); });
+  }
+}
