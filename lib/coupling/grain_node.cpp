@@ -52,7 +52,7 @@ GrainNodeContact::Slot* GrainNodeContact::find_or_make(int node, int grain) {
   return free_slot;
 }
 
-void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
+void GrainNodeContact::search(const GrainView& g, const NodeView& nv) {
   ++n_searches_;
   must_search_ = false;
   cand_.clear();
@@ -101,7 +101,7 @@ void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
   cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) cell_nodes_[cursor_[node_cell_[i]]++] = i;
 
-  const int ng = static_cast<int>(g.size());
+  const int ng = g.n;
   for (int gi = 0; gi < ng; ++gi) {
     if (!g.active[gi]) continue;
     const Vec3& xg = g.x[gi];
@@ -128,12 +128,17 @@ void GrainNodeContact::search(const dem::Grains& g, const NodeView& nv) {
   }
 }
 
-GrainNodeTotals GrainNodeContact::apply(dem::Grains& g, const NodeView& nv, double dt, double* fx,
-                                        double* fy, double* fz, bool grains_moved) {
+GrainNodeTotals GrainNodeContact::apply(const GrainView& g, const NodeView& nv, double dt, double* fx,
+                                        double* fy, double* fz, bool grains_moved, bool may_search) {
   GrainNodeTotals tot;
   ++stamp_;
   if (nv.n == 0) return tot;
-  if (grains_moved || must_search_ || nodes_left_skin(nv)) search(g, nv);
+  if (grains_moved || must_search_ || nodes_left_skin(nv)) {
+    if (!may_search)
+      throw NumericalError("coupling", "a barrier node moved more than the contact skin (" + std::to_string(skin_m_) +
+                                           " m) within one DEM step: the net is blowing up");
+    search(g, nv);
+  }
   for (const auto& pr : cand_) {
     const int gi = pr[0], nd = pr[1];
     const Vec3& xg = g.x[gi];

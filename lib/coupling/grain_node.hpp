@@ -9,6 +9,7 @@
 // serves a flexible shell and a rigid barrier (fixed nodes).
 #pragma once
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -42,6 +43,21 @@ struct NodeView {
   const double* m = nullptr;  ///< lumped node masses (kg); null: nodes infinitely heavy (rigid)
 };
 
+/// The grain state a contact call reads and the external-force arrays it adds to (length n):
+/// a dem::Grains (of()), or copies of x, v, w held by a caller while the DEM moves the grains
+/// (the coupled loop's concurrent sub-cycle, docs/coupling.md).
+struct GrainView {
+  int n = 0;
+  const Vec3 *x = nullptr, *v = nullptr, *w = nullptr;
+  const double *r = nullptr, *m = nullptr;
+  const std::uint8_t* active = nullptr;
+  Vec3 *f_ext = nullptr, *t_ext = nullptr;
+  static GrainView of(dem::Grains& g) {
+    return {static_cast<int>(g.size()), g.x.data(), g.v.data(), g.w.data(), g.r.data(), g.m.data(),
+            g.active.data(), g.f_ext.data(), g.t_ext.data()};
+  }
+};
+
 /// Sums over the contacts of one call.
 struct GrainNodeTotals {
   Vec3 force_on_barrier_N = Vec3::Zero();  ///< sum of the forces the grains exert on the nodes
@@ -72,9 +88,22 @@ class GrainNodeContact {
   /// grains have not moved since the last call (the shell sub-cycle holds them), and the
   /// candidates are kept until some node has moved by the skin since they were found. The
   /// candidates are listed in the order of the full search, so both give the same sums.
+  /// With `may_search` false the call must not search (the caller searched with search_now()
+  /// and holds only the candidates' state): a search it would need (a node moved by more than
+  /// the skin since) is a NumericalError, since within one DEM step only a blown-up net moves so far.
+  GrainNodeTotals apply(const GrainView& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
+                        double* fz, bool grains_moved = true, bool may_search = true);
   GrainNodeTotals apply(dem::Grains& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
-                        double* fz, bool grains_moved = true);
+                        double* fz, bool grains_moved = true) {
+    return apply(GrainView::of(g), nodes, dt_s, fx, fy, fz, grains_moved);
+  }
 
+  /// Searches the candidate pairs now (what apply() with grains_moved does first).
+  void search_now(const GrainView& g, const NodeView& nodes) { search(g, nodes); }
+  /// Grains [first, last) hold every candidate of the last search (first == last: none).
+  std::array<int, 2> candidate_grains() const {
+    return cand_.empty() ? std::array<int, 2>{0, 0} : std::array<int, 2>{cand_.front()[0], cand_.back()[0] + 1};
+  }
   /// The grains were renumbered (dem::System::sort_grains: grain i is now new_of_old[i]): the
   /// springs follow their grains and the next apply() searches its candidates again.
   void renumber(const std::vector<int>& new_of_old);
@@ -104,7 +133,7 @@ class GrainNodeContact {
   std::vector<std::array<Slot, kSlots>> slots_;
   // Node hash grid (counting sort, rebuilt each call; storage reused).
   std::vector<int> cell_start_, cell_nodes_, node_cell_, cursor_;
-  void search(const dem::Grains& g, const NodeView& nv);
+  void search(const GrainView& g, const NodeView& nv);
   bool nodes_left_skin(const NodeView& nv) const;
   double skin_m_;
   long n_searches_ = 0;

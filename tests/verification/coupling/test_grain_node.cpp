@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "coupling/grain_node.hpp"
 #include "dem/material.hpp"
 #include "dem/system.hpp"
@@ -194,6 +195,52 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
   EXPECT_GT(full.n_searches(), held.n_searches());
   EXPECT_GT(held.n_searches(), 1);  // the nodes left the skin, so the held contact searched again
   EXPECT_GT(full.apply(G, a.view(), 1e-5, nullptr, nullptr, nullptr).n_contacts, 0);
+}
+
+// The concurrent sub-cycle's use (sim, "Barrier and grains concurrently"): the candidates searched
+// once by search_now(), then apply() without searching gives the forces of apply() searching
+// itself; candidate_grains() spans every grain with a candidate; and a node that has left the
+// skin since, which would need a search, stops the call with a NumericalError instead.
+TEST(GrainNode, SearchedOnceThenHeldWithoutSearching) {
+  dem::Material m;
+  m.E_Pa = 1e8;
+  dem::Config cfg;
+  cfg.threads = 1;
+  dem::System sys(cfg, {m});
+  const double r = 0.2;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) sys.add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+  sys.add_grain(Vec3(5.0, 5.0, 3.0), r);  // far from the net: never a candidate
+  sys.initialise();
+  auto& G = sys.grains();
+  NodeGrid a(1.2, 0.1, 0.0), b(1.2, 0.1, 0.0);
+  const coupling::GrainNodeParams p = params_for(m, r);
+  coupling::GrainNodeContact self(a.view().n, r, p), pre(b.view().n, r, p);
+  const int n = a.view().n;
+  std::vector<double> fa(3 * n, 0.0), fb(3 * n, 0.0);
+  const auto ta = self.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, true);
+  const std::vector<Vec3> ga = G.f_ext;
+  sys.clear_external();
+  pre.search_now(coupling::GrainView::of(G), b.view());
+  const auto range = pre.candidate_grains();
+  EXPECT_EQ(range[0], 0);
+  EXPECT_EQ(range[1], 25);  // the far grain (index 25) is outside
+  const auto tb = pre.apply(coupling::GrainView::of(G), b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n,
+                            false, false);
+  ASSERT_GT(ta.n_contacts, 0);
+  EXPECT_EQ(ta.n_contacts, tb.n_contacts);
+  EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N);
+  for (size_t i = 0; i < G.size(); ++i) EXPECT_EQ(ga[i], G.f_ext[i]);
+  for (int i = 0; i < 3 * n; ++i) ASSERT_EQ(fa[i], fb[i]) << "node force " << i;
+  EXPECT_EQ(self.n_searches(), pre.n_searches());
+  b.z[7] += 2.0 * pre.skin_m();  // one node jumps by two skins
+  try {
+    pre.apply(coupling::GrainView::of(G), b.view(), 1e-5, nullptr, nullptr, nullptr, false, false);
+    ADD_FAILURE() << "no NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.module(), "coupling");
+    EXPECT_NE(e.cause().find("moved more than the contact skin"), std::string::npos) << e.cause();
+  }
 }
 
 // Renumbered grains (dem::System::sort_grains, docs/dem.md "Spatial order"): the contact's
