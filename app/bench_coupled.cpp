@@ -153,8 +153,12 @@ void add_bench_coupled(CLI::App& bench) {
       std::printf("  %-36s %10s %7s\n", "section", "seconds", "share");
       for (const auto& [s, k] : by_time)
         std::printf("  %-36s %10.3f %6.1f%%\n", k.c_str(), s, r.loop_s > 0 ? 100.0 * s / r.loop_s : 0.0);
-      std::printf("  %-36s %10.3f %6.1f%%\n", "(outside the sections)", r.loop_s - sum,
-                  r.loop_s > 0 ? 100.0 * (r.loop_s - sum) / r.loop_s : 0.0);
+      if (r.section_s.count("coupling.concurrent_s"))  // sections overlap: no remainder to show
+        std::printf("  (coupling.concurrent: wall time of the DEM steps in which the barrier's sub-cycle and the\n"
+                    "   DEM's forces ran side by side; dem, shell and the contact inside it overlap)\n");
+      else
+        std::printf("  %-36s %10.3f %6.1f%%\n", "(outside the sections)", r.loop_s - sum,
+                    r.loop_s > 0 ? 100.0 * (r.loop_s - sum) / r.loop_s : 0.0);
     }
   });
 }

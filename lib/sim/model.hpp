@@ -63,6 +63,11 @@ struct Model {
   /// The grains are renumbered in spatial order when the model is built and then at the first
   /// outer step after every this many DEM steps (0: only at build; docs/dem.md "Spatial order").
   long grain_sort_interval_steps = 1000;
+  /// On exactly two threads, once grains touch a shell barrier: the barrier's contact sub-cycle
+  /// on one thread while the DEM computes its grain-grain forces on the other, each module on one
+  /// thread (docs/coupling.md "Barrier and grains concurrently"); the same arithmetic as the
+  /// sequential loop with a one-thread DEM. false: the modules one after the other.
+  bool concurrent_barrier = true;
 
   std::unique_ptr<lbm::Solver> fluid;
   std::unique_ptr<dem::System> grains;

@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <ctime>
+#include <exception>
 #include <limits>
 
 #include "core/error.hpp"
@@ -36,6 +38,8 @@ struct State {
   int point_node = -1;
   bool point_node_loaded = false;           // the scene puts a point force on point_node
   bool barrier_in_contact = false;          // grains have touched the shell: contact sub-cycled from now on
+  bool concurrent = false;                  // the sub-cycle and the DEM's forces on one thread each
+  std::vector<Vec3> hx, hv, hw;             // grain x, v, w held for the concurrent sub-cycle
   int shell_steps_per_dem = 1;              // shell steps per DEM step once in contact (the last plan)
   int shell_steps_max = 0;                  // largest plan so far
   double h_contact = std::numeric_limits<double>::infinity();  // contacts' stable step, last DEM step
@@ -88,54 +92,161 @@ void load_barrier(Model& m, State& s, int per) {
   }
 }
 
-// One DEM sub-step: fluid forces held, barrier contacts at the barrier nodes as they are.
-// With `shell_steps` > 0 the grain-shell contact is sub-cycled: the contacts are evaluated and
-// the shell stepped `shell_steps` times within the DEM step (grains held), and the grains get the
-// mean contact force. Returns true when any grain touched the barrier.
-bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_steps) {
+// The external forces of a DEM step start from the fluid's (held over the fluid step), or from
+// zero.
+void start_external_forces(Model& m, State& s, bool fluid_held) {
   auto& G = m.grains->grains();
-  // The external forces start from the fluid's (held over the fluid step), or from zero.
-  const bool fluid_held = s.Ff.size() == G.size();
   if (fluid_held) {
     std::copy(s.Ff.begin(), s.Ff.end(), G.f_ext.begin());
     std::copy(s.Tf.begin(), s.Tf.end(), G.t_ext.begin());
   } else {
     m.grains->clear_external();
   }
+}
+
+// The barrier's part of one DEM step: the grain-node contacts evaluated at the barrier nodes as
+// they are, with `shell_steps` > 0 sub-cycled: evaluated and the shell stepped `shell_steps` times
+// within the DEM step (grains held at the state `g` shows), each evaluation adding its forces
+// into g's f_ext / t_ext (contact_mean() then makes that the mean). Reads no grain array other
+// than through `g`. The node normals (`nodes`) are refreshed by the caller. `searched`: the caller
+// has searched the candidates for this DEM step (GrainNodeContact::search_now) and `g` holds only
+// theirs. Returns true when any grain touched the barrier.
+bool barrier_contacts(Model& m, State& s, const coupling::NodeView& nodes, const coupling::GrainView& g,
+                      int shell_steps, bool searched = false) {
+  ScopedTimer tm("coupling.grain_barrier");
   bool touched = false;
-  if (m.grain_node) {
-    ScopedTimer tm("coupling.grain_barrier");
-    const int n = std::max(1, shell_steps);
-    const double h = m.dt_dem_s / n;
-    if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
-    double h_contact = std::numeric_limits<double>::infinity(), omega2 = 0;
-    for (int j = 0; j < n; ++j) {
-      // The grains are held over the sub-cycle: the contact keeps its candidate pairs after the
-      // first sub-step (grain_node.hpp).
-      const auto tot = m.grain_node->apply(G, nodes, h, s.nfx.data(), s.nfy.data(), s.nfz.data(), j == 0);
-      h_contact = std::min(h_contact, tot.stable_dt_s);
-      omega2 = std::max(omega2, tot.omega2_node_max);
-      s.impulse += h * tot.force_on_barrier_N;
-      s.impulse_normal += h * tot.normal_force_N;
-      s.max_overlap_barrier = std::max(s.max_overlap_barrier, tot.max_overlap_over_radius);
-      touched |= tot.force_on_barrier_N.squaredNorm() > 0;
-      if (shell_steps > 0) {
-        load_barrier(m, s, 1);
-        { ScopedTimer ts("shell"); m.shell->advance(h); }
-        // The view points into the shell's arrays, so it follows the nodes; the node normals
-        // (only for the normal component of the barrier force) are refreshed once per DEM step.
-      }
+  const int n = std::max(1, shell_steps);
+  const double h = m.dt_dem_s / n;
+  double h_contact = std::numeric_limits<double>::infinity(), omega2 = 0;
+  for (int j = 0; j < n; ++j) {
+    // The grains are held over the sub-cycle: the contact keeps its candidate pairs after the
+    // first sub-step (grain_node.hpp).
+    const auto tot =
+        m.grain_node->apply(g, nodes, h, s.nfx.data(), s.nfy.data(), s.nfz.data(), j == 0 && !searched, !searched);
+    h_contact = std::min(h_contact, tot.stable_dt_s);
+    omega2 = std::max(omega2, tot.omega2_node_max);
+    s.impulse += h * tot.force_on_barrier_N;
+    s.impulse_normal += h * tot.normal_force_N;
+    s.max_overlap_barrier = std::max(s.max_overlap_barrier, tot.max_overlap_over_radius);
+    touched |= tot.force_on_barrier_N.squaredNorm() > 0;
+    if (shell_steps > 0) {
+      load_barrier(m, s, 1);
+      { ScopedTimer ts("shell"); m.shell->advance(h); }
+      // The view points into the shell's arrays, so it follows the nodes; the node normals
+      // (only for the normal component of the barrier force) are refreshed once per DEM step.
     }
-    s.h_contact = h_contact, s.omega2_contact = omega2;
-    if (n > 1)  // mean over the sub-cycle of the contact part; the part before it is the fluid's
-      for (size_t i = 0; i < G.size(); ++i) {
-        const Vec3 fa = fluid_held ? s.Ff[i] : Vec3::Zero(), ta = fluid_held ? s.Tf[i] : Vec3::Zero();
-        G.f_ext[i] = fa + (G.f_ext[i] - fa) / n;
-        G.t_ext[i] = ta + (G.t_ext[i] - ta) / n;
-      }
   }
-  ScopedTimer tm("dem");
-  m.grains->step(m.dt_dem_s);
+  s.h_contact = h_contact, s.omega2_contact = omega2;
+  return touched;
+}
+
+// After a sub-cycle of n > 1 evaluations: the grains get the mean contact force (the part of
+// f_ext / t_ext beyond the fluid's).
+void contact_mean(Model& m, State& s, int shell_steps, bool fluid_held, std::size_t begin = 0,
+                  std::size_t end = std::numeric_limits<std::size_t>::max()) {
+  const int n = std::max(1, shell_steps);
+  if (n == 1) return;
+  auto& G = m.grains->grains();
+  end = std::min(end, G.size());
+  for (std::size_t i = begin; i < end; ++i) {
+    const Vec3 fa = fluid_held ? s.Ff[i] : Vec3::Zero(), ta = fluid_held ? s.Tf[i] : Vec3::Zero();
+    G.f_ext[i] = fa + (G.f_ext[i] - fa) / n;
+    G.t_ext[i] = ta + (G.t_ext[i] - ta) / n;
+  }
+}
+
+// One DEM sub-step: fluid forces held, barrier contacts at the barrier nodes as they are (and
+// the barrier's sub-cycle when `shell_steps` > 0, see barrier_contacts). Returns true when any
+// grain touched the barrier.
+//
+// With s.concurrent the barrier's sub-cycle and the DEM's own forces run at the same time, one
+// thread each, and every number is the one of the sequential order with a one-thread DEM:
+// - the DEM's thread starts the external forces, searches the grain-node candidates for this
+//   step and copies x, v and w of the grains that hold them (an index range: the grains are in
+//   spatial order) into held arrays, which the sub-cycle reads while the predictor overwrites
+//   the live ones;
+// - then the sub-cycle adds its contact forces into f_ext / t_ext of those grains, while the
+//   DEM's begin_step() predicts and evaluates the grain-grain and grain-wall forces (it reads no
+//   f_ext / t_ext) and finishes every grain outside the range;
+// - then the DEM's thread finishes the grains in the range.
+// The grain arrays stay with the DEM's thread and only the lines of the grains at the net cross
+// between the cores: with the copies and the whole finish on the barrier's thread they cost about
+// 30 us per DEM step (measured, draft case), and a finish after the sub-cycle for every grain
+// kept about 35 us per step on the critical path.
+bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_steps) {
+  auto& G = m.grains->grains();
+  const bool fluid_held = s.Ff.size() == G.size();
+  bool touched = false;
+  if (!(s.concurrent && m.grain_node && shell_steps > 0)) {
+    start_external_forces(m, s, fluid_held);
+    if (m.grain_node) {
+      if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
+      touched = barrier_contacts(m, s, nodes, coupling::GrainView::of(G), shell_steps);
+      contact_mean(m, s, shell_steps, fluid_held);
+    }
+    ScopedTimer tm("dem");
+    m.grains->step(m.dt_dem_s);
+  } else {
+    ScopedTimer tc("coupling.concurrent");
+    coupling::GrainView held = coupling::GrainView::of(G);
+    held.x = s.hx.data(), held.v = s.hv.data(), held.w = s.hw.data();  // sized at the switch
+    std::array<int, 2> range{0, 0};
+    // The search reads the node positions only; the barrier's thread meanwhile rewrites `nodes`
+    // and the normals it points to (same pointers), so the search gets its own copy of the view.
+    const coupling::NodeView search_view = nodes;
+    std::exception_ptr err[2];
+    auto guarded = [&err](int k, auto&& f) {
+      try {
+        f();
+      } catch (...) {
+        if (!err[k]) err[k] = std::current_exception();
+      }
+    };
+#pragma omp parallel num_threads(2)
+    {
+      omp_set_num_threads(1);  // this thread's nested regions (the shell's, the DEM's): one thread
+      const int tid = omp_get_thread_num();
+      const bool solo = omp_get_num_threads() == 1;  // a runtime that grants one thread: all in turn
+      const bool grains_here = tid == 1 || solo, barrier_here = tid == 0;
+      if (barrier_here) guarded(0, [&] { nodes = barrier_nodes(m, s); });  // normals of the moving net
+      if (grains_here)
+        guarded(1, [&] {
+          ScopedTimer tm("dem");
+          start_external_forces(m, s, fluid_held);
+          {
+            ScopedTimer ts("coupling.grain_barrier");
+            m.grain_node->search_now(coupling::GrainView::of(G), search_view);
+          }
+          range = m.grain_node->candidate_grains();
+          std::copy(G.x.begin() + range[0], G.x.begin() + range[1], s.hx.begin() + range[0]);
+          std::copy(G.v.begin() + range[0], G.v.begin() + range[1], s.hv.begin() + range[0]);
+          std::copy(G.w.begin() + range[0], G.w.begin() + range[1], s.hw.begin() + range[0]);
+        });
+#pragma omp barrier
+      if (barrier_here && !err[1])
+        guarded(0, [&] { touched = barrier_contacts(m, s, nodes, held, shell_steps, true); });
+      if (grains_here && !err[1])
+        guarded(1, [&] {
+          ScopedTimer tm("dem");
+          m.grains->begin_step(m.dt_dem_s);
+          const std::size_t n = G.size(), lo = std::size_t(range[0]), hi = std::size_t(range[1]);
+          contact_mean(m, s, shell_steps, fluid_held, 0, lo);  // f_ext there is the fluid's alone
+          contact_mean(m, s, shell_steps, fluid_held, hi, n);
+          m.grains->finish_grains(0, range[0]);
+          m.grains->finish_grains(range[1], static_cast<long>(n));
+        });
+#pragma omp barrier
+      if (grains_here && !err[0] && !err[1])
+        guarded(1, [&] {
+          ScopedTimer tm("dem");
+          contact_mean(m, s, shell_steps, fluid_held, std::size_t(range[0]), std::size_t(range[1]));
+          m.grains->finish_grains(range[0], range[1]);
+          m.grains->end_step();
+        });
+    }
+    for (const auto& e : err)
+      if (e) std::rethrow_exception(e);
+  }
   ++s.dem_steps_since_sort;
   return touched;
 }
@@ -209,6 +320,15 @@ void outer_step(Model& m, State& s) {
                   " step(s) of ", m.dt_dem_s / n, " s per DEM step (shell explicit step ", m.shell->stable_dt_s(),
                   " s, contacts' stable step ", s.h_contact, " s; re-planned every DEM step), grain-node contacts evaluated at each");
         for (int i = 0; i < static_cast<int>(s.nfx.size()); ++i) s.nfx[i] = s.nfy[i] = s.nfz[i] = 0.0;
+        if (m.concurrent_barrier && m.threads == 2 && m.grain_node) {
+          m.grains->set_threads(1);
+          s.concurrent = true;
+          const std::size_t ng = m.grains->grains().size();
+          s.hx.assign(ng, Vec3::Zero()), s.hv.assign(ng, Vec3::Zero()), s.hw.assign(ng, Vec3::Zero());
+          log::info("coupling: two threads: from now on the barrier's sub-cycle runs on one thread while the DEM "
+                    "computes its grain forces on the other (the DEM on one thread; their timers overlap, "
+                    "coupling.concurrent is their common wall time)");
+        }
       }
     }
   }
