@@ -13,31 +13,19 @@
 
 #include "core/log.hpp"
 #include "dem/system.hpp"
-#include "scene/catalog.hpp"
-#include "scene/load.hpp"
-#include "sim/model.hpp"
-#include "sim/simulation.hpp"
+#include "paper_net_draft.hpp"
 
 using namespace bd;
 
 namespace {
-const std::string kRoot = BD_SOURCE_DIR;
-
 io::Result run_draft(bool concurrent, double t_end) {
-  static const scene::Catalog cat = scene::Catalog::load(kRoot + "/catalogs/barriers.toml");
-  const auto sc = scene::load_scene(kRoot + "/catalogs/cases/standard.toml",
-                                    {"barrier.catalog_id=\"paper-net\"", "numerics.quality=\"draft\"", "numerics.threads=2",
-                                     "output.snapshots=[0.0, " + std::to_string(t_end - 0.05) + "]"},
-                                    &cat);
-  sim::Model m = sim::build_model(sc, cat, 2);
+  sim::Model m = sim::build_model(
+      regtest::paper_net_draft(2, "[0.0, " + std::to_string(t_end - 0.05) + "]"), regtest::catalog(), 2);
   // Both runs with a one-thread DEM from the start (the concurrent run switches to it at first
   // contact), so that before the contact they are the same run; the fluid keeps two threads.
   m.grains->set_threads(1);
   m.concurrent_barrier = concurrent;
-  sim::RunOptions o;
-  o.progress = false;
-  o.end_time_s = t_end;
-  return sim::run(m, o);
+  return regtest::run_to(m, t_end);
 }
 }  // namespace
 
@@ -83,10 +71,8 @@ TEST(ConcurrentBarrier, GivesTheSequentialNumbersBitForBit) {
 // mass_lu). Now one thread or two place it identically.
 TEST(ConcurrentBarrier, BarrierPlacedAlikeOnOneAndTwoThreads) {
   log::ScopedLevel quiet(log::Level::warn);
-  static const scene::Catalog cat = scene::Catalog::load(kRoot + "/catalogs/barriers.toml");
-  const auto sc = scene::load_scene(kRoot + "/catalogs/cases/standard.toml",
-                                    {"barrier.catalog_id=\"paper-net\"", "numerics.quality=\"draft\""}, &cat);
-  const sim::Model one = sim::build_model(sc, cat, 1), two = sim::build_model(sc, cat, 2);
+  const auto sc = regtest::paper_net_draft(1, "[]");
+  const sim::Model one = sim::build_model(sc, regtest::catalog(), 1), two = sim::build_model(sc, regtest::catalog(), 2);
   EXPECT_EQ(one.fluid_mass_kg, two.fluid_mass_kg);
   EXPECT_EQ(one.barrier_x_m, two.barrier_x_m);
   std::printf("fluid mass %.17g kg, barrier at x = %.17g m\n", two.fluid_mass_kg, two.barrier_x_m);

@@ -12,27 +12,15 @@
 #include <string>
 
 #include "core/log.hpp"
-#include "scene/catalog.hpp"
-#include "scene/load.hpp"
-#include "sim/model.hpp"
-#include "sim/simulation.hpp"
+#include "paper_net_draft.hpp"
 
 using namespace bd;
 
 namespace {
-const std::string kRoot = BD_SOURCE_DIR;
-
 io::Result run_with_interval(long interval, double t_end) {
-  static const scene::Catalog cat = scene::Catalog::load(kRoot + "/catalogs/barriers.toml");
-  const auto sc = scene::load_scene(kRoot + "/catalogs/cases/standard.toml",
-                                    {"barrier.catalog_id=\"paper-net\"", "numerics.quality=\"draft\"", "numerics.threads=1",
-                                     "output.snapshots=[0.0, 0.3]"}, &cat);
-  sim::Model m = sim::build_model(sc, cat, 1);
+  sim::Model m = sim::build_model(regtest::paper_net_draft(1, "[0.0, 0.3]"), regtest::catalog(), 1);
   m.grain_sort_interval_steps = interval;
-  sim::RunOptions o;
-  o.progress = false;
-  o.end_time_s = t_end;
-  return sim::run(m, o);
+  return regtest::run_to(m, t_end);
 }
 }  // namespace
 

@@ -42,6 +42,24 @@ coupling::GrainNodeParams params_for(const dem::Material& m, double r) {
   return p;
 }
 
+dem::Material layer_material() {
+  dem::Material m;
+  m.E_Pa = 1e8;
+  return m;
+}
+
+// 5 x 5 grains of radius r over [-0.8, 0.8]^2, each slightly into the plane z = 0 (deeper with
+// x), one thread, velocity Verlet; not yet initialised.
+dem::System grain_layer(const dem::Material& m, double r) {
+  dem::Config cfg;
+  cfg.threads = 1;
+  cfg.integrator = "verlet";
+  dem::System sys(cfg, {m});
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) sys.add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+  return sys;
+}
+
 }  // namespace
 
 // Grains resting against the barrier under gravity (VERIFICATION.md "Coupled": contact force =
@@ -160,15 +178,9 @@ TEST(GrainNode, NodeNormalsOfFlatMesh) {
 // changes the work, not the answer. Reference: the full search; tolerance: exact (same pairs in
 // the same order, so the same floating-point sums).
 TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
-  dem::Material m;
-  m.E_Pa = 1e8;
-  dem::Config cfg;
-  cfg.threads = 1;
-  cfg.integrator = "verlet";
-  dem::System sys(cfg, {m});
+  const dem::Material m = layer_material();
   const double r = 0.2;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j) sys.add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+  dem::System sys = grain_layer(m, r);
   sys.initialise();
   for (size_t i = 0; i < sys.n_grains(); ++i) sys.grains().v[i] = Vec3(0.1 * i, -0.05, -0.2);
   NodeGrid a(1.2, 0.1, 0.0), b(1.2, 0.1, 0.0);
@@ -202,14 +214,9 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
 // itself; candidate_grains() spans every grain with a candidate; and a node that has left the
 // skin since, which would need a search, stops the call with a NumericalError instead.
 TEST(GrainNode, SearchedOnceThenHeldWithoutSearching) {
-  dem::Material m;
-  m.E_Pa = 1e8;
-  dem::Config cfg;
-  cfg.threads = 1;
-  dem::System sys(cfg, {m});
+  const dem::Material m = layer_material();
   const double r = 0.2;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j) sys.add_grain(Vec3(-0.8 + 0.4 * i, -0.8 + 0.4 * j, r - 0.02 - 0.004 * i), r);
+  dem::System sys = grain_layer(m, r);
   sys.add_grain(Vec3(5.0, 5.0, 3.0), r);  // far from the net: never a candidate
   sys.initialise();
   auto& G = sys.grains();
