@@ -20,6 +20,7 @@
 // cells it covers (partial immersion at the free surface). Interface cells weight the exchange by
 // their fill level; gas cells take no part.
 #pragma once
+#include <exception>
 #include <cstdint>
 #include <vector>
 
@@ -107,6 +108,7 @@ class FluidGrainCoupling {
     std::int64_t cell[8];
     double w[8];
     double fill[8];  // fill level of each cell (1 for liquid cells)
+    double rho[8];   // density of each cell (kg/m^3)
     double beta;     // drag coefficient after the per-grain cap (N s/m)
     bool capped;     // the per-grain cap acted
     Vec3 u_rel;      // fluid minus grain velocity (m/s)
@@ -128,6 +130,17 @@ class FluidGrainCoupling {
   std::vector<Vec3> uf_prev_;
   std::vector<Vec3> renumber_scratch_;  // storage of renumber()
   FluidGrainTotals counts_;            // counts of prepare()
+  // prepare()'s per-grain pass runs over chunks of grains on the threads; each chunk keeps its
+  // own lists, joined in grain order afterwards, so the result does not depend on the threads.
+  struct Chunk {
+    std::vector<DragGrain> drag;
+    std::vector<Target> targets;
+    std::vector<PendingCell> pending;
+    long n_drag = 0, n_cells = 0, n_resolved = 0;
+    std::exception_ptr error;
+  };
+  std::vector<Chunk> chunks_;
+  void exchange_of_grain(const dem::Grains& g, int gi, Chunk& out);
 };
 
 }  // namespace bd::coupling
