@@ -201,9 +201,9 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     drag_.insert(drag_.end(), ch.drag.begin(), ch.drag.end());
     targets_.insert(targets_.end(), ch.targets.begin(), ch.targets.end());
     pending_.insert(pending_.end(), ch.pending.begin(), ch.pending.end());
-    counts_.n_drag += static_cast<int>(ch.n_drag);
-    counts_.n_cells += static_cast<int>(ch.n_cells);
-    counts_.n_resolved += static_cast<int>(ch.n_resolved);
+    counts_.n_drag += ch.n_drag;
+    counts_.n_cells += ch.n_cells;
+    counts_.n_resolved += ch.n_resolved;
   }
   // Load of each drag-coupled cell: the fraction of the cell's own fluid velocity the drag on it
   // removes per step, summed over its grains in grain order.

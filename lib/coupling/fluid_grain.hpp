@@ -136,7 +136,7 @@ class FluidGrainCoupling {
     std::vector<DragGrain> drag;
     std::vector<Target> targets;
     std::vector<PendingCell> pending;
-    long n_drag = 0, n_cells = 0, n_resolved = 0;
+    int n_drag = 0, n_cells = 0, n_resolved = 0;
     std::exception_ptr error;
   };
   std::vector<Chunk> chunks_;

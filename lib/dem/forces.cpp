@@ -157,7 +157,7 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
   }
   thr_[tid].max_ov = maxov;
   thr_[tid].contacts = ncont;
-  if (fin == Finish::deferred) return;  // one thread: finish_step() reduces
+  if (fin == Finish::deferred) return;  // one thread: finish_grains() reduces
 #pragma omp barrier
   reduce_finish(tid, fin);
 }

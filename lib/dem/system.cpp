@@ -149,22 +149,7 @@ void System::initialise() {
                 " (dense packings need more); use more steps or integrator verlet (docs/dem.md Sec. 6)");
   }
   skin_m_ = cfg_.skin_m >= 0.0 ? cfg_.skin_m : 0.2 * r_max;
-  n_threads_ = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
-  {
-    // Every grain belongs to one thread's range (split_), so a region must run with exactly
-    // n_threads_ threads: a runtime that grants fewer (thread limit, dynamic teams) sets the count.
-    int team = n_threads_;
-#pragma omp parallel num_threads(n_threads_)
-#pragma omp single
-    team = omp_get_num_threads();
-    if (team != n_threads_) {
-      log::warn("dem: ", n_threads_, " threads asked for, the OpenMP runtime gives ", team, "; using ", team);
-      n_threads_ = team;
-    }
-  }
-  fbuf_.assign(n_threads_, std::vector<Vec3>(n, Vec3::Zero()));
-  tbuf_.assign(n_threads_, std::vector<Vec3>(n, Vec3::Zero()));
-  thr_.assign(n_threads_, ThreadStats{});
+  use_threads(cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads());
   wall_spring_.assign(walls_.size() * n, Vec3::Zero());
   inv_m3_.assign(3 * n, 0.0);
   inv_I3_.assign(3 * n, 0.0);
@@ -288,22 +273,29 @@ void System::end_step() {
   apply_outflows();
 }
 
-void System::set_threads(int n) {
-  if (!initialised_) initialise();
+void System::use_threads(int n) {
   n = std::max(1, n);
-  if (n == n_threads_) return;
-  if (step_pending_) throw std::logic_error("dem::System::set_threads with a step pending");
+  // Every grain belongs to one thread's range (split_), so a region must run with exactly
+  // n_threads_ threads: a runtime that grants fewer (thread limit, dynamic teams) sets the count.
   int team = n;
   if (n > 1) {
 #pragma omp parallel num_threads(n)
 #pragma omp single
     team = omp_get_num_threads();
   }
+  if (team != n) log::warn("dem: ", n, " threads asked for, the OpenMP runtime gives ", team, "; using ", team);
   n_threads_ = team;
   const std::size_t ng = g_.size();
   fbuf_.assign(n_threads_, std::vector<Vec3>(ng, Vec3::Zero()));
   tbuf_.assign(n_threads_, std::vector<Vec3>(ng, Vec3::Zero()));
   thr_.assign(n_threads_, ThreadStats{});
+}
+
+void System::set_threads(int n) {
+  if (!initialised_) initialise();
+  if (std::max(1, n) == n_threads_) return;
+  if (step_pending_) throw std::logic_error("dem::System::set_threads with a step pending");
+  use_threads(n);
   compute_splits();
   log::debug("dem: now ", n_threads_, " thread(s)");
 }

@@ -150,9 +150,11 @@ class System {
 
  private:
   /// What the per-grain reduction loop of a force evaluation does after summing f and t.
-  /// `deferred`: stop after the contact forces (one thread; finish_step() reduces).
+  /// `deferred`: stop after the contact forces (one thread; finish_grains() reduces).
   enum class Finish { none, gear_correct, verlet_kick, deferred };
   void apply_outflows();
+  /// Sets n_threads_ (what the runtime grants of n) and sizes the per-thread buffers.
+  void use_threads(int n);
   void gear_step(double dt, bool defer = false);
   void verlet_step(double dt, bool defer = false);
   /// The per-grain reduction of a force evaluation over the thread's own grains (buffers,

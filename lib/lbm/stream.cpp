@@ -43,11 +43,12 @@ void Lattice<T>::stream_collide() {
       th_unit_[t].clear();
     }
   }
-  const bool mark_units = free_surface_ && th_fill_.size() > 1;
-  // Threaded, the outflow mass and the film limit's energy are summed per unit and then in unit
-  // order (a reduction over the dynamic schedule's threads would add them in a different order
-  // every run); on one thread as one running sum, as before.
+  // A threaded sweep keeps its results in unit order: the conversion lists are merged by unit
+  // afterwards, and the outflow mass and the film limit's energy are summed per unit and then in
+  // unit order (a reduction over the dynamic schedule's threads would add them in a different
+  // order every run). On one thread: one running sum, as before.
   const bool per_unit = na >= 64 && omp_get_max_threads() > 1;
+  const bool mark_units = free_surface_ && per_unit;
   if (per_unit) unit_sums_.assign(std::size_t(3) * nu, 0.0);
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : out, lim_n, lim_e) if (na >= 64)
   for (int u = 0; u < nu; ++u) {
