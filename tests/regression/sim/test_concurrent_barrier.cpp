@@ -77,34 +77,3 @@ TEST(ConcurrentBarrier, BarrierPlacedAlikeOnOneAndTwoThreads) {
   EXPECT_EQ(one.barrier_x_m, two.barrier_x_m);
   std::printf("fluid mass %.17g kg, barrier at x = %.17g m\n", two.fluid_mass_kg, two.barrier_x_m);
 }
-
-// Before the first contact, with the DEM held on one thread, a two-thread run is the one-thread
-// run bit for bit: the fluid (docs/lbm.md, "Reproducible on two threads") and the fluid-grain
-// exchange (its per-grain pass in chunks joined in grain order) do not depend on the thread
-// count. Standard quality, so that grains are resolved (velocity targets) as well as dragged.
-// A guard of the whole path on the real case; it does not single out the free-surface merge
-// (with the merge removed this window still shows no difference; the dam-break test
-// FreeSurface.TwoThreadsGiveTheOneThreadNumbersBitForBit does).
-TEST(ConcurrentBarrier, FluidAndExchangeOnTwoThreadsGiveTheOneThreadNumbers) {
-  log::ScopedLevel quiet(log::Level::warn);
-  const double t_end = 0.2;
-  auto run = [&](int threads) {
-    sim::Model m = sim::build_model(regtest::paper_net_draft(threads, "[0.0, 0.15]", {"numerics.quality=\"standard\""}),
-                                    regtest::catalog(), threads);
-    m.grains->set_threads(1);
-    return regtest::run_to(m, t_end);
-  };
-  const io::Result one = run(1), two = run(2);
-  ASSERT_EQ(one.grain_snapshots.size(), 2u);
-  ASSERT_EQ(two.grain_snapshots.size(), 2u);
-  const auto &p1 = one.grain_snapshots.back().positions_m, &p2 = two.grain_snapshots.back().positions_m;
-  ASSERT_EQ(p1.size(), p2.size());
-  long differ = 0;
-  for (std::size_t k = 0; k < p1.size(); ++k) differ += p1[k] != p2[k];
-  ASSERT_EQ(one.series.n_times(), two.series.n_times());
-  for (std::size_t k = 0; k < one.series.n_times(); ++k)
-    differ += one.series.kinetic_energy_fluid_J[k] != two.series.kinetic_energy_fluid_J[k] ||
-              one.series.kinetic_energy_grains_J[k] != two.series.kinetic_energy_grains_J[k];
-  std::printf("standard to %.2f s, one against two threads: %ld values differ\n", t_end, differ);
-  EXPECT_EQ(differ, 0);
-}

@@ -4,8 +4,11 @@
 // minus the force the fluid received (FluidGrainCoupling::prepare before the fluid step, collect
 // after it).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "coupling/fluid_grain.hpp"
 #include "dem/system.hpp"
@@ -205,4 +208,51 @@ TEST(FluidGrain, DragCoupledGrainSettlesNearSchillerNaumannVelocity) {
   std::printf("r = 0.5 dx: settling speed / Schiller-Naumann terminal velocity = %.4f (Re %.3f)\n", q, Re);
   EXPECT_GT(q, 1.0);
   EXPECT_LT(q, 1.35);
+}
+
+// The exchange's per-grain pass runs in chunks of 64 grains on the threads, joined in grain
+// order (FluidGrainCoupling::prepare); the loads of cells shared by drag-coupled grains are
+// summed after the join. So one and two threads must give the same grain forces bit for bit.
+// 600 small drag-coupled grains and 4 resolved ones in an 8^3 periodic box (about nine grains
+// per cell, so most cells collect weights from grains of several chunks), three coupled steps.
+TEST(FluidGrain, ExchangeOnTwoThreadsGivesTheOneThreadForces) {
+  const int n = 8;
+  const double dx = 0.05;
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    lbm::Solver fluid(box_config(n, dx, true, Vec3::Zero()));
+    dem::Material m;
+    m.density_kg_m3 = 2500;
+    dem::Config dc;
+    dc.gravity_m_s2 = Vec3::Zero();
+    dc.threads = 1;
+    dem::System grains(dc, {m});
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, n * dx), s(-0.3, 0.3);
+    for (int i = 0; i < 600; ++i) grains.add_grain(Vec3(u(rng), u(rng), u(rng)), 0.6 * dx, 0, Vec3(s(rng), s(rng), s(rng)));
+    for (int i = 0; i < 4; ++i) grains.add_grain(Vec3(u(rng), u(rng), u(rng)), 2.0 * dx, 0, Vec3(s(rng), s(rng), s(rng)));
+    grains.initialise();
+    coupling::FluidGrainCoupling cpl(fluid, coupling::FluidGrainParams{}, Vec3::Zero());
+    std::vector<Vec3> F, T, all;
+    coupling::FluidGrainTotals tot;
+    for (int step = 0; step < 3; ++step) {
+      cpl.prepare(grains.grains());
+      fluid.step();
+      tot = cpl.collect(grains.grains(), F, T);
+      all.insert(all.end(), F.begin(), F.end());
+      all.insert(all.end(), T.begin(), T.end());
+    }
+    EXPECT_EQ(tot.n_drag, 600);
+    EXPECT_GT(tot.n_resolved, 0);
+    EXPECT_GT(tot.n_drag_capped, 0);  // shared cells: the load cap acts, so the summed loads matter
+    return all;
+  };
+  const int keep = omp_get_max_threads();
+  const std::vector<Vec3> one = run(1), two = run(2);
+  omp_set_num_threads(keep);
+  ASSERT_EQ(one.size(), two.size());
+  long differ = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];
+  std::printf("fluid-grain forces and torques, one against two threads: %ld of %zu differ\n", differ, one.size());
+  EXPECT_EQ(differ, 0);
 }
