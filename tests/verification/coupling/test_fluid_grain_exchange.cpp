@@ -32,6 +32,17 @@ lbm::FluidConfig box_config(int n, double dx, bool periodic, const Vec3& g) {
   return c;
 }
 
+// A one-thread DEM system holding the grains of a test (grains of one material of the given
+// density under the given gravity); the tests add grains and move them themselves.
+dem::System grain_container(double density_kg_m3, const Vec3& gravity) {
+  dem::Material m;
+  m.density_kg_m3 = density_kg_m3;
+  dem::Config dc;
+  dc.gravity_m_s2 = gravity;
+  dc.threads = 1;
+  return dem::System(dc, {m});
+}
+
 }  // namespace
 
 // Momentum exchange (VERIFICATION.md: total fluid + grain momentum change = external forces x
@@ -43,12 +54,7 @@ TEST(FluidGrain, MomentumExchangeConservesTotalMomentum) {
   const int n = 16;
   const double dx = 0.05;
   lbm::Solver fluid(box_config(n, dx, true, Vec3::Zero()));
-  dem::Material m;
-  m.density_kg_m3 = 2500;
-  dem::Config dc;
-  dc.gravity_m_s2 = Vec3::Zero();
-  dc.threads = 1;
-  dem::System grains(dc, {m});
+  dem::System grains = grain_container(2500, Vec3::Zero());
   const Vec3 v0(0.3, -0.1, 0.2);
   grains.add_grain(Vec3(0.4, 0.41, 0.39), 4 * dx, 0, v0);  // r = 4 dx: resolved
   grains.initialise();
@@ -95,10 +101,7 @@ TEST(FluidGrain, BuoyancyOfGrainAtRest) {
   const int n = 20;
   const double dx = 0.05, g = 9.81;
   lbm::Solver fluid(box_config(n, dx, false, Vec3(0, 0, -g)));
-  dem::Material m;
-  dem::Config dc;
-  dc.threads = 1;
-  dem::System grains(dc, {m});
+  dem::System grains = grain_container(dem::Material{}.density_kg_m3, dem::Config{}.gravity_m_s2);
   const double r = 4 * dx;  // resolved
   grains.add_grain(Vec3(0.5, 0.5, 0.5), r);
   grains.initialise();
@@ -125,10 +128,7 @@ TEST(FluidGrain, BuoyancyOfDragCoupledGrainAtRest) {
   const int n = 20;
   const double dx = 0.05, g = 9.81;
   lbm::Solver fluid(box_config(n, dx, false, Vec3(0, 0, -g)));
-  dem::Material m;
-  dem::Config dc;
-  dc.threads = 1;
-  dem::System grains(dc, {m});
+  dem::System grains = grain_container(dem::Material{}.density_kg_m3, dem::Config{}.gravity_m_s2);
   const double r = dx;  // 1 dx: drag-coupled
   grains.add_grain(Vec3(0.5, 0.5, 0.5), r);
   grains.initialise();
@@ -158,12 +158,7 @@ double settling_ratio(double r_over_dx, double* Re_out) {
   auto cfg = box_config(n, dx, false, Vec3(0, 0, -g));
   cfg.rheology.mu_Pa_s = mu;
   lbm::Solver fluid(cfg);
-  dem::Material m;
-  m.density_kg_m3 = rho_g;
-  dem::Config dc;
-  dc.threads = 1;
-  dc.gravity_m_s2 = Vec3(0, 0, -g);
-  dem::System grains(dc, {m});
+  dem::System grains = grain_container(rho_g, Vec3(0, 0, -g));
   const double r = r_over_dx * dx;
   grains.add_grain(Vec3(0.6, 0.6, 1.0), r);
   grains.initialise();
@@ -221,12 +216,7 @@ TEST(FluidGrain, ExchangeOnTwoThreadsGivesTheOneThreadForces) {
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     lbm::Solver fluid(box_config(n, dx, true, Vec3::Zero()));
-    dem::Material m;
-    m.density_kg_m3 = 2500;
-    dem::Config dc;
-    dc.gravity_m_s2 = Vec3::Zero();
-    dc.threads = 1;
-    dem::System grains(dc, {m});
+    dem::System grains = grain_container(2500, Vec3::Zero());
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(0.0, n * dx), s(-0.3, 0.3);
     for (int i = 0; i < 600; ++i) grains.add_grain(Vec3(u(rng), u(rng), u(rng)), 0.6 * dx, 0, Vec3(s(rng), s(rng), s(rng)));
