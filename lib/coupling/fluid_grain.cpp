@@ -13,7 +13,9 @@ FluidGrainCoupling::FluidGrainCoupling(lbm::Solver& fluid, FluidGrainParams p, c
     : fluid_(fluid), p_(p), g_(g) {
   const auto& u = fluid_.units();
   const auto d = fluid_.dims();
-  cell_load_.assign(static_cast<size_t>(fluid_.cell(d[0] - 1, d[1] - 1, d[2] - 1)) + 1, 0.0);  // ids up to the last cell
+  const auto n_ids = static_cast<size_t>(fluid_.cell(d[0] - 1, d[1] - 1, d[2] - 1)) + 1;  // ids up to the last cell
+  cell_load_.assign(n_ids, 0.0);
+  slot_of_cell_.assign(n_ids, -1);
   // mu = rho c_s^2 (tau - 1/2) dx^2 / dt (paper Eq. 2.4 in SI), c_s^2 = 1/3.
   mu_in_ = p_.interior_viscosity_Pa_s > 0
                ? p_.interior_viscosity_Pa_s
@@ -154,7 +156,6 @@ void FluidGrainCoupling::exchange_of_grain(const dem::Grains& g, int gi, Chunk& 
         fill_sum += phi;
         const Vec3 ug = g.v[gi] + g.w[gi].cross(xj - xc);  // Eq. 3.2
         out.targets.push_back({c, gi, ug, p_.relaxation * phi, xj - xc, 1.0});
-        out.pending.push_back({c, Vec3::Zero(), true});
         ++out.n_cells;
       }
   if (inside == 0) return;
@@ -169,7 +170,6 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
   if (uf_prev_.size() != static_cast<size_t>(n)) uf_prev_.assign(n, Vec3::Constant(std::nan("")));
   // Drag velocities are read first: the solver's velocity of a cell depends on the force
   // density of its last collision, so the previous call's forces are replaced only afterwards.
-  pending_.clear();
   targets_.clear();
   const auto& u = fluid_.units();
   const double dx = u.dx_m(), V_cell = dx * dx * dx;
@@ -181,7 +181,7 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
   if (static_cast<int>(chunks_.size()) < nchunks) chunks_.resize(nchunks);
   for (int c = 0; c < nchunks; ++c) {
     Chunk& ch = chunks_[c];
-    ch.drag.clear(), ch.targets.clear(), ch.pending.clear();
+    ch.drag.clear(), ch.targets.clear();
     ch.n_drag = ch.n_cells = ch.n_resolved = 0;
     ch.error = nullptr;
   }
@@ -200,7 +200,6 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     const Chunk& ch = chunks_[c];
     drag_.insert(drag_.end(), ch.drag.begin(), ch.drag.end());
     targets_.insert(targets_.end(), ch.targets.begin(), ch.targets.end());
-    pending_.insert(pending_.end(), ch.pending.begin(), ch.pending.end());
     counts_.n_drag += ch.n_drag;
     counts_.n_cells += ch.n_cells;
     counts_.n_resolved += ch.n_resolved;
@@ -212,6 +211,17 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
       if (cell_load_[dg.cell[q]] == 0) loaded_.push_back(dg.cell[q]);
       cell_load_[dg.cell[q]] += dg.w[q] * dg.beta * u.dt_s() / (dg.rho[q] * V_cell);
     }
+  // Several grains may force one cell (small grains sharing a cell, touching grains): each cell
+  // touched this call gets one slot (slot_of_cell_, -1 elsewhere), in which its contributions
+  // are summed in list order, i.e. grain order.
+  const auto slot = [this](std::int64_t c) {
+    int& s = slot_of_cell_[c];
+    if (s < 0) {
+      s = static_cast<int>(slots_.size());
+      slots_.push_back(CellSlot{c});
+    }
+    return s;
+  };
   // Drag, second pass: the cells' own velocities must not overshoot either. A cell loaded by
   // several grains loses the fraction L = sum_g w_g beta_g dt / (rho V_cell) of its relative
   // velocity per step; where L > phi (the cell's fill level: 1 in the liquid) every grain acting
@@ -224,52 +234,42 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     if (dg.capped || Lmax > 1.0) ++counts_.n_drag_capped;
     const Vec3 Fd = (dg.beta / Lmax) * dg.u_rel;
     F_fixed_[dg.grain] += Fd;
-    for (int q = 0; q < dg.n; ++q) pending_.push_back({dg.cell[q], -dg.w[q] * Fd / V_cell, false});
+    for (int q = 0; q < dg.n; ++q) {
+      CellSlot& cs = slots_[slot(dg.cell[q])];
+      cs.f += -dg.w[q] * Fd / V_cell;
+      cs.drag = true;
+    }
     counts_.force_on_fluid_N -= Fd;
   }
   for (auto c : loaded_) cell_load_[c] = 0.0;
   loaded_.clear();
   drag_.clear();
+  // A cell inside several grains gets the weighted mean of their velocities, the weights summed
+  // in grain order (at most 1); each grain takes the share w_i / sum w of the cell's reaction.
+  for (const auto& t : targets_) {
+    CellSlot& cs = slots_[slot(t.cell)];
+    cs.interior = true;
+    cs.W += t.w;
+    cs.uw += t.w * t.u;
+  }
   for (auto c : forced_) fluid_.set_force_density(c, Vec3::Zero());
   forced_.clear();
   fluid_.clear_viscosity_overrides();
   fluid_.clear_velocity_targets();
-  // Several grains may force one cell (small grains sharing a cell, touching grains): sum them.
-  std::sort(pending_.begin(), pending_.end(),
-            [](const PendingCell& a, const PendingCell& b) { return a.cell < b.cell; });
-  for (size_t i = 0; i < pending_.size();) {
-    const std::int64_t c = pending_[i].cell;
-    Vec3 f = Vec3::Zero();
-    bool interior = false, drag = false;
-    for (; i < pending_.size() && pending_[i].cell == c; ++i) {
-      f += pending_[i].f;
-      interior |= pending_[i].interior;
-      drag |= !pending_[i].interior;
+  for (const CellSlot& cs : slots_) {
+    if (cs.drag) {
+      fluid_.set_force_density(cs.cell, cs.f);
+      forced_.push_back(cs.cell);
     }
-    if (drag) {
-      fluid_.set_force_density(c, f);
-      forced_.push_back(c);
-    }
-    if (interior) fluid_.set_viscosity_override(c, mu_in_);
+    if (cs.interior) fluid_.set_viscosity_override(cs.cell, mu_in_);
+    if (cs.W > 0) fluid_.set_velocity_target(cs.cell, cs.uw / cs.W, std::min(1.0, cs.W));
   }
-  // A cell inside several grains gets the weighted mean of their velocities, the weights summed
-  // (at most 1); each grain takes the share w_i / sum w of the cell's reaction.
-  std::stable_sort(targets_.begin(), targets_.end(),
-                   [](const Target& a, const Target& b) { return a.cell < b.cell; });
-  for (size_t i = 0; i < targets_.size();) {
-    size_t e = i;
-    double W = 0;
-    Vec3 uw = Vec3::Zero();
-    for (; e < targets_.size() && targets_[e].cell == targets_[i].cell; ++e) {
-      W += targets_[e].w;
-      uw += targets_[e].w * targets_[e].u;
-    }
-    if (W > 0) {
-      fluid_.set_velocity_target(targets_[i].cell, uw / W, std::min(1.0, W));
-      for (size_t m = i; m < e; ++m) targets_[m].share = targets_[m].w / W;
-    }
-    i = e;
+  for (auto& t : targets_) {
+    const double W = slots_[slot_of_cell_[t.cell]].W;
+    if (W > 0) t.share = t.w / W;
   }
+  for (const CellSlot& cs : slots_) slot_of_cell_[cs.cell] = -1;
+  slots_.clear();
 }
 
 FluidGrainTotals FluidGrainCoupling::collect(const dem::Grains& g, std::vector<Vec3>& F, std::vector<Vec3>& T) {

@@ -90,10 +90,13 @@ class FluidGrainCoupling {
   FluidGrainParams p_;
   Vec3 g_;
   double mu_in_;
-  struct PendingCell {
+  struct CellSlot {  // a cell touched by this call's exchange, its contributions summed
     std::int64_t cell;
-    Vec3 f;         // force density (N/m^3)
-    bool interior;  // inside a resolved grain: raise the viscosity
+    Vec3 f = Vec3::Zero();   // drag force density (N/m^3)
+    Vec3 uw = Vec3::Zero();  // sum of target weight x target velocity (m/s)
+    double W = 0;            // sum of target weights
+    bool drag = false;       // a drag-coupled grain spreads force here
+    bool interior = false;   // inside a resolved grain: raise the viscosity
   };
   struct Target {
     std::int64_t cell;
@@ -117,8 +120,9 @@ class FluidGrainCoupling {
   std::vector<double> cell_load_;      // per lattice cell: summed drag load of this call (0 elsewhere)
   std::vector<std::int64_t> loaded_;   // cells with a non-zero cell_load_
   std::vector<std::int64_t> forced_;   // cells given a force density
-  std::vector<PendingCell> pending_;   // this call's force densities
-  std::vector<Target> targets_;        // this call's velocity targets, sorted by cell
+  std::vector<int> slot_of_cell_;      // per lattice cell: its index in slots_, -1 elsewhere
+  std::vector<CellSlot> slots_;        // cells touched by this call, in order of first touch
+  std::vector<Target> targets_;        // this call's velocity targets, in grain order
   std::vector<Vec3> F_fixed_;          // drag + buoyancy per grain, set by prepare()
   // Per grain: the fluid velocity sampled by the drag path at the previous call (NaN: none, or
   // the grain was not drag-coupled then). The drag uses the mean of that and the current sample:
@@ -135,7 +139,6 @@ class FluidGrainCoupling {
   struct Chunk {
     std::vector<DragGrain> drag;
     std::vector<Target> targets;
-    std::vector<PendingCell> pending;
     int n_drag = 0, n_cells = 0, n_resolved = 0;
     std::exception_ptr error;
   };

@@ -34,11 +34,15 @@ void Lattice<T>::enable_tau_override() {
 template <class T>
 void Lattice<T>::set_tau_override(std::int64_t c, double tau) {
   if (tau_ovr_.empty()) enable_tau_override();
+  if (tau_ovr_[c] == T(0)) tau_cells_.push_back(c);
   tau_ovr_[c] = T(tau);
 }
 template <class T>
 void Lattice<T>::clear_tau_overrides() {
-  std::fill(tau_ovr_.begin(), tau_ovr_.end(), T(0));
+  // Only the cells set since the last clear (the coupling sets a few thousand of a lattice of
+  // millions every fluid step).
+  for (auto c : tau_cells_) tau_ovr_[c] = T(0);
+  tau_cells_.clear();
 }
 
 template <class T>

@@ -203,6 +203,7 @@ class Lattice final : public LatticeBase {
   std::vector<T> tau_state_;   // bingham_capped node memory
   std::vector<T> force_;       // external force per cell, 3 per cell (optional)
   std::vector<T> tau_ovr_;     // tau override (optional), 0 = none
+  std::vector<std::int64_t> tau_cells_;  // cells with a non-zero tau_ovr_
   // Velocity targets (optional, allocated on first use): 4 per cell (ux, uy, uz, weight),
   // weight 0 = none; the target force applied in the last collision, 3 per cell; the cells
   // targeted now and those that received a target force in the last collision (cheap clears);
