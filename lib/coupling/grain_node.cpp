@@ -18,14 +18,42 @@ GrainNodeContact::GrainNodeContact(int n_nodes, double r_max_m, GrainNodeParams 
   k_touched_.reserve(n_nodes);
 }
 
-bool GrainNodeContact::nodes_left_skin(const NodeView& nv) const {
-  const double s2 = skin_m_ * skin_m_;
-  bool out = false;
+double GrainNodeContact::node_travel2(const NodeView& nv) const {
+  double d2 = 0.0;
   for (int i = 0; i < nv.n; ++i) {
     const double dx = nv.x[i] - xs_[i], dy = nv.y[i] - ys_[i], dz = nv.z[i] - zs_[i];
-    out |= !(dx * dx + dy * dy + dz * dz < s2);  // NaN positions also force a search
+    const double e = dx * dx + dy * dy + dz * dz;
+    d2 = e > d2 ? e : (e == e ? d2 : std::numeric_limits<double>::infinity());  // NaN: search
   }
-  return out;
+  return d2;
+}
+
+bool GrainNodeContact::update_candidates(const GrainView& g, const NodeView& nv) {
+  if (must_search_ || static_cast<int>(xg_.size()) != g.n) {
+    search(g, nv);
+    return true;
+  }
+  // Largest travel of a grain since the search (removed grains too: they do not move, or move
+  // once, which costs one search). One flat pass over the coordinates; a NaN forces a search.
+  const double* __restrict X = g.x->data();
+  const double* __restrict S = xg_.data()->data();
+  double d2 = 0.0;
+  bool nan = false;
+  for (int i = 0; i < g.n; ++i) {
+    const double dx = X[3 * i] - S[3 * i], dy = X[3 * i + 1] - S[3 * i + 1], dz = X[3 * i + 2] - S[3 * i + 2];
+    const double e = dx * dx + dy * dy + dz * dz;
+    d2 = e > d2 ? e : d2;
+    nan |= e != e;
+  }
+  if (nan) d2 = std::numeric_limits<double>::infinity();
+  grain_travel_m_ = std::sqrt(d2);
+  // Half the skin for the travel so far: the other half is left to the nodes of a sub-cycle
+  // that holds the grains within the coming DEM step.
+  if (grain_travel_m_ + std::sqrt(node_travel2(nv)) >= 0.5 * skin_m_) {
+    search(g, nv);
+    return true;
+  }
+  return false;
 }
 
 int GrainNodeContact::n_springs() const {
@@ -56,6 +84,8 @@ void GrainNodeContact::search(const GrainView& g, const NodeView& nv) {
   ++n_searches_;
   must_search_ = false;
   cand_.clear();
+  xg_.assign(g.x, g.x + g.n);
+  grain_travel_m_ = 0.0;
   const int n = nv.n;
   // Bounding box of the nodes, grown by one cell.
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
@@ -126,6 +156,9 @@ void GrainNodeContact::search(const GrainView& g, const NodeView& nv) {
           }
         }
   }
+  // By grain, then node: the order does not depend on the hash grid, so candidates kept from
+  // an earlier search (a superset of today's pairs in contact) give the sums of a new search.
+  std::sort(cand_.begin(), cand_.end());
 }
 
 GrainNodeTotals GrainNodeContact::apply(const GrainView& g, const NodeView& nv, double dt, double* fx,
@@ -133,10 +166,14 @@ GrainNodeTotals GrainNodeContact::apply(const GrainView& g, const NodeView& nv, 
   GrainNodeTotals tot;
   ++stamp_;
   if (nv.n == 0) return tot;
-  if (grains_moved || must_search_ || nodes_left_skin(nv)) {
+  if (grains_moved && may_search) {
+    update_candidates(g, nv);
+  } else if (must_search_ || grain_travel_m_ + std::sqrt(node_travel2(nv)) >= skin_m_) {
+    // Grains held since the last check (their travel then is kept): only the nodes move.
     if (!may_search)
       throw NumericalError("coupling", "a barrier node moved more than the contact skin (" + std::to_string(skin_m_) +
-                                           " m) within one DEM step: the net is blowing up");
+                                           " m, less the grains' travel since the search) within one DEM step: "
+                                           "the net is blowing up");
     search(g, nv);
   }
   for (const auto& pr : cand_) {

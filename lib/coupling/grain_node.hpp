@@ -83,11 +83,13 @@ class GrainNodeContact {
   /// Evaluates every grain-node contact at the current state, integrates the trapping springs
   /// over dt_s, ADDS the grain forces/torques to g.f_ext / g.t_ext and the node forces to
   /// (fx, fy, fz) (may be null for a rigid barrier). No allocation after the first calls.
-  /// The pairs are searched among candidates found with a skin (see skin_m()): with
-  /// `grains_moved` true (the default) the candidates are searched again; false promises that the
-  /// grains have not moved since the last call (the shell sub-cycle holds them), and the
-  /// candidates are kept until some node has moved by the skin since they were found. The
-  /// candidates are listed in the order of the full search, so both give the same sums.
+  /// The pairs are searched among candidates found with a skin s (see skin_m()): a pair farther
+  /// apart than r + s at the search cannot touch while the largest grain travel plus the largest
+  /// node travel since the search stays below s. With `grains_moved` true (the default) the
+  /// grains may have moved since the last call: update_candidates() first. False promises that
+  /// they have not (the shell sub-cycle holds them): the candidates are kept until the grains'
+  /// travel measured at the last check plus the nodes' travel reaches the skin. The candidates
+  /// are ordered by grain, then node, so kept and new candidates give the same sums.
   /// With `may_search` false the call must not search (the caller searched with search_now()
   /// and holds only the candidates' state): a search it would need (a node moved by more than
   /// the skin since) is a NumericalError, since within one DEM step only a blown-up net moves so far.
@@ -98,8 +100,13 @@ class GrainNodeContact {
     return apply(GrainView::of(g), nodes, dt_s, fx, fy, fz, grains_moved);
   }
 
-  /// Searches the candidate pairs now (what apply() with grains_moved does first).
+  /// Searches the candidate pairs now.
   void search_now(const GrainView& g, const NodeView& nodes) { search(g, nodes); }
+  /// The grains have moved (a new DEM step): searches the candidates again when the largest
+  /// grain travel plus the largest node travel since the last search reaches half the skin (the
+  /// other half is left to the nodes of a sub-cycle that then holds the grains), or when no
+  /// search is valid. What apply() with grains_moved does first. Returns true when it searched.
+  bool update_candidates(const GrainView& g, const NodeView& nodes);
   /// Grains [first, last) hold every candidate of the last search (first == last: none).
   std::array<int, 2> candidate_grains() const {
     return cand_.empty() ? std::array<int, 2>{0, 0} : std::array<int, 2>{cand_.front()[0], cand_.back()[0] + 1};
@@ -134,12 +141,14 @@ class GrainNodeContact {
   // Node hash grid (counting sort, rebuilt each call; storage reused).
   std::vector<int> cell_start_, cell_nodes_, node_cell_, cursor_;
   void search(const GrainView& g, const NodeView& nv);
-  bool nodes_left_skin(const NodeView& nv) const;
+  double node_travel2(const NodeView& nv) const;  ///< largest squared node travel since the search
   double skin_m_;
   long n_searches_ = 0;
   bool must_search_ = true;  ///< the candidates are stale (first call, renumbered grains)
   std::vector<std::array<int, 2>> cand_;     ///< (grain, node) candidate pairs, search order
   std::vector<double> xs_, ys_, zs_;         ///< node positions at the last search
+  std::vector<Vec3> xg_;                     ///< grain positions at the last search
+  double grain_travel_m_ = 0.0;              ///< largest grain travel since the search, last checked
   std::vector<double> k_node_;  ///< summed contact stiffness per node in this call (0 elsewhere)
   std::vector<int> k_touched_;  ///< nodes with a non-zero k_node_
 };

@@ -104,6 +104,15 @@ void start_external_forces(Model& m, State& s, bool fluid_held) {
   }
 }
 
+// The same for grains [b, e) only.
+void start_external_forces(Model& m, State& s, bool fluid_held, std::size_t b, std::size_t e) {
+  auto& G = m.grains->grains();
+  for (std::size_t i = b; i < e; ++i) {
+    G.f_ext[i] = fluid_held ? s.Ff[i] : Vec3::Zero();
+    G.t_ext[i] = fluid_held ? s.Tf[i] : Vec3::Zero();
+  }
+}
+
 // The barrier's part of one DEM step: the grain-node contacts evaluated at the barrier nodes as
 // they are, with `shell_steps` > 0 sub-cycled: evaluated and the shell stepped `shell_steps` times
 // within the DEM step (grains held at the state `g` shows), each evaluation adding its forces
@@ -161,8 +170,8 @@ void contact_mean(Model& m, State& s, int shell_steps, bool fluid_held, std::siz
 //
 // With s.concurrent the barrier's sub-cycle and the DEM's own forces run at the same time, one
 // thread each, and every number is the one of the sequential order with a one-thread DEM:
-// - the DEM's thread starts the external forces, searches the grain-node candidates for this
-//   step and copies x, v and w of the grains that hold them (an index range: the grains are in
+// - the DEM's thread starts the external forces, brings the grain-node candidates up to date for
+//   this step (searched again when grains and nodes have travelled half the contact skin) and copies x, v and w of the grains that hold them (an index range: the grains are in
 //   spatial order) into held arrays, which the sub-cycle reads while the predictor overwrites
 //   the live ones;
 // - then the sub-cycle adds its contact forces into f_ext / t_ext of those grains, while the
@@ -212,12 +221,12 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
       if (grains_here)
         guarded(1, [&] {
           ScopedTimer tm("dem");
-          start_external_forces(m, s, fluid_held);
           {
             ScopedTimer ts("coupling.grain_barrier");
-            m.grain_node->search_now(coupling::GrainView::of(G), search_view);
+            m.grain_node->update_candidates(coupling::GrainView::of(G), search_view);
           }
           range = m.grain_node->candidate_grains();
+          start_external_forces(m, s, fluid_held, std::size_t(range[0]), std::size_t(range[1]));  // the rest below
           std::copy(G.x.begin() + range[0], G.x.begin() + range[1], s.hx.begin() + range[0]);
           std::copy(G.v.begin() + range[0], G.v.begin() + range[1], s.hv.begin() + range[0]);
           std::copy(G.w.begin() + range[0], G.w.begin() + range[1], s.hw.begin() + range[0]);
@@ -229,11 +238,12 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
         guarded(1, [&] {
           ScopedTimer tm("dem");
           m.grains->begin_step(m.dt_dem_s);
-          const std::size_t n = G.size(), lo = std::size_t(range[0]), hi = std::size_t(range[1]);
-          contact_mean(m, s, shell_steps, fluid_held, 0, lo);  // f_ext there is the fluid's alone
-          contact_mean(m, s, shell_steps, fluid_held, hi, n);
+          const long n = static_cast<long>(G.size());
+          // f_ext outside the range is the fluid's alone (the mean would leave it as it is)
+          start_external_forces(m, s, fluid_held, 0, std::size_t(range[0]));
+          start_external_forces(m, s, fluid_held, std::size_t(range[1]), std::size_t(n));
           m.grains->finish_grains(0, range[0]);
-          m.grains->finish_grains(range[1], static_cast<long>(n));
+          m.grains->finish_grains(range[1], n);
         });
 #pragma omp barrier
       if (grains_here && !err[0] && !err[1])

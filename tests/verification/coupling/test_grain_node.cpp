@@ -194,7 +194,8 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
     for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0015 * step * (1.0 + 0.3 * std::sin(7.0 * a.x[i]));
     sys.clear_external();
     std::fill(fa.begin(), fa.end(), 0.0);
-    const auto ta = full.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, true);
+    full.search_now(coupling::GrainView::of(G), a.view());
+    const auto ta = full.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, false);
     const std::vector<Vec3> ga = G.f_ext;
     sys.clear_external();
     std::fill(fb.begin(), fb.end(), 0.0);
@@ -207,6 +208,49 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
   EXPECT_GT(full.n_searches(), held.n_searches());
   EXPECT_GT(held.n_searches(), 1);  // the nodes left the skin, so the held contact searched again
   EXPECT_GT(full.apply(G, a.view(), 1e-5, nullptr, nullptr, nullptr).n_contacts, 0);
+}
+
+// Candidates kept across moving grains (apply with grains_moved = true: update_candidates()
+// searches again only once grains and nodes have together travelled half the skin): the same
+// forces as a search at every call, while the grains sink 1.2 mm and slide 0.8 mm per call and
+// the nodes rise 0.5 mm, 80 mm of grain travel in all (eight skins of 10 mm). Reference: the
+// search at every call; tolerance: exact (candidates ordered by grain and node, so a kept
+// superset sums the same pairs in the same order). With the half-skin rule replaced by "never
+// search again", the contacts of the later calls are missed and the check fails.
+TEST(GrainNode, MovingGrainsKeepCandidatesWithTheSameForces) {
+  const dem::Material m = layer_material();
+  const double r = 0.2;
+  dem::System sys = grain_layer(m, r);
+  sys.initialise();
+  auto& G = sys.grains();
+  for (size_t i = 0; i < G.size(); ++i) G.x[i].z() += 0.04;  // start above the net
+  for (size_t i = 0; i < G.size(); ++i) G.v[i] = Vec3(0.08, 0.0, -0.12);
+  NodeGrid a(1.2, 0.1, 0.0), b(1.2, 0.1, 0.0);
+  const coupling::GrainNodeParams p = params_for(m, r);
+  coupling::GrainNodeContact every(a.view().n, r, p), kept(b.view().n, r, p);
+  const int n = a.view().n;
+  std::vector<double> fa(3 * n), fb(3 * n);
+  int touching = 0;
+  for (int step = 0; step < 60; ++step) {
+    for (size_t i = 0; i < G.size(); ++i) G.x[i] += Vec3(0.0008, 0.0, -0.0012 * (1.0 + 0.1 * std::sin(double(i))));
+    for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0005 * step * (1.0 + 0.3 * std::sin(7.0 * a.x[i]));
+    sys.clear_external();
+    std::fill(fa.begin(), fa.end(), 0.0);
+    every.search_now(coupling::GrainView::of(G), a.view());
+    const auto ta = every.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, false);
+    const std::vector<Vec3> ga = G.f_ext;
+    sys.clear_external();
+    std::fill(fb.begin(), fb.end(), 0.0);
+    const auto tb = kept.apply(G, b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n, true);
+    ASSERT_EQ(ta.n_contacts, tb.n_contacts) << "step " << step;
+    touching += ta.n_contacts > 0;
+    EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N) << "step " << step;
+    for (size_t i = 0; i < G.size(); ++i) ASSERT_EQ(ga[i], G.f_ext[i]) << "grain " << i << " step " << step;
+    for (int i = 0; i < 3 * n; ++i) ASSERT_EQ(fa[i], fb[i]) << "node force " << i << " step " << step;
+  }
+  EXPECT_GT(touching, 30);
+  EXPECT_LT(kept.n_searches(), every.n_searches() / 2);
+  EXPECT_GT(kept.n_searches(), 4);  // eight skins of travel: searched again on the way
 }
 
 // The concurrent sub-cycle's use (sim, "Barrier and grains concurrently"): the candidates searched
