@@ -60,6 +60,28 @@ dem::System grain_layer(const dem::Material& m, double r) {
   return sys;
 }
 
+// One call of two contacts on the same grains: `every` searched anew, `tested` applied with
+// `grains_moved`; every force must agree to the last bit (same pairs in the same order).
+// Returns the number of contacts.
+int expect_forces_of_a_new_search(dem::System& sys, const NodeGrid& a, const NodeGrid& b,
+                                  coupling::GrainNodeContact& every, coupling::GrainNodeContact& tested,
+                                  bool grains_moved, int step) {
+  auto& G = sys.grains();
+  const int n = a.view().n;
+  std::vector<double> fa(3 * n, 0.0), fb(3 * n, 0.0);
+  sys.clear_external();
+  every.search_now(coupling::GrainView::of(G), a.view());
+  const auto ta = every.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, false);
+  const std::vector<Vec3> ga = G.f_ext;
+  sys.clear_external();
+  const auto tb = tested.apply(G, b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n, grains_moved);
+  EXPECT_EQ(ta.n_contacts, tb.n_contacts) << "step " << step;
+  EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N) << "step " << step;
+  for (size_t i = 0; i < G.size(); ++i) EXPECT_EQ(ga[i], G.f_ext[i]) << "grain " << i << " step " << step;
+  for (int i = 0; i < 3 * n; ++i) EXPECT_EQ(fa[i], fb[i]) << "node force " << i << " step " << step;
+  return ta.n_contacts;
+}
+
 }  // namespace
 
 // Grains resting against the barrier under gravity (VERIFICATION.md "Coupled": contact force =
@@ -187,23 +209,12 @@ TEST(GrainNode, HeldGrainsReuseCandidatesWithTheSameForces) {
   const coupling::GrainNodeParams p = params_for(m, r);
   coupling::GrainNodeContact full(a.view().n, r, p), held(b.view().n, r, p);
   const int n = a.view().n;
-  std::vector<double> fa(3 * n), fb(3 * n);
   auto& G = sys.grains();
   for (int step = 0; step < 40; ++step) {
     // Nodes rise towards the grains, 40 steps of 1.5 mm: 60 mm in all, six skins of 10 mm.
     for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0015 * step * (1.0 + 0.3 * std::sin(7.0 * a.x[i]));
-    sys.clear_external();
-    std::fill(fa.begin(), fa.end(), 0.0);
-    full.search_now(coupling::GrainView::of(G), a.view());
-    const auto ta = full.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, false);
-    const std::vector<Vec3> ga = G.f_ext;
-    sys.clear_external();
-    std::fill(fb.begin(), fb.end(), 0.0);
-    const auto tb = held.apply(G, b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n, step == 0);
-    ASSERT_EQ(ta.n_contacts, tb.n_contacts) << "step " << step;
-    EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N) << "step " << step;
-    for (size_t i = 0; i < G.size(); ++i) EXPECT_EQ(ga[i], G.f_ext[i]);
-    for (int i = 0; i < 3 * n; ++i) ASSERT_EQ(fa[i], fb[i]) << "node force " << i << " step " << step;
+    expect_forces_of_a_new_search(sys, a, b, full, held, step == 0, step);
+    if (::testing::Test::HasFailure()) return;
   }
   EXPECT_GT(full.n_searches(), held.n_searches());
   EXPECT_GT(held.n_searches(), 1);  // the nodes left the skin, so the held contact searched again
@@ -229,24 +240,12 @@ TEST(GrainNode, MovingGrainsKeepCandidatesWithTheSameForces) {
   const coupling::GrainNodeParams p = params_for(m, r);
   coupling::GrainNodeContact every(a.view().n, r, p), kept(b.view().n, r, p);
   const int n = a.view().n;
-  std::vector<double> fa(3 * n), fb(3 * n);
   int touching = 0;
   for (int step = 0; step < 60; ++step) {
     for (size_t i = 0; i < G.size(); ++i) G.x[i] += Vec3(0.0008, 0.0, -0.0012 * (1.0 + 0.1 * std::sin(double(i))));
     for (int i = 0; i < n; ++i) a.z[i] = b.z[i] = 0.0005 * step * (1.0 + 0.3 * std::sin(7.0 * a.x[i]));
-    sys.clear_external();
-    std::fill(fa.begin(), fa.end(), 0.0);
-    every.search_now(coupling::GrainView::of(G), a.view());
-    const auto ta = every.apply(G, a.view(), 1e-5, fa.data(), fa.data() + n, fa.data() + 2 * n, false);
-    const std::vector<Vec3> ga = G.f_ext;
-    sys.clear_external();
-    std::fill(fb.begin(), fb.end(), 0.0);
-    const auto tb = kept.apply(G, b.view(), 1e-5, fb.data(), fb.data() + n, fb.data() + 2 * n, true);
-    ASSERT_EQ(ta.n_contacts, tb.n_contacts) << "step " << step;
-    touching += ta.n_contacts > 0;
-    EXPECT_EQ(ta.force_on_barrier_N, tb.force_on_barrier_N) << "step " << step;
-    for (size_t i = 0; i < G.size(); ++i) ASSERT_EQ(ga[i], G.f_ext[i]) << "grain " << i << " step " << step;
-    for (int i = 0; i < 3 * n; ++i) ASSERT_EQ(fa[i], fb[i]) << "node force " << i << " step " << step;
+    touching += expect_forces_of_a_new_search(sys, a, b, every, kept, true, step) > 0;
+    if (::testing::Test::HasFailure()) return;
   }
   EXPECT_GT(touching, 30);
   EXPECT_LT(kept.n_searches(), every.n_searches() / 2);
