@@ -90,9 +90,10 @@ class GrainNodeContact {
   /// they have not (the shell sub-cycle holds them): the candidates are kept until the grains'
   /// travel measured at the last check plus the nodes' travel reaches the skin. The candidates
   /// are ordered by grain, then node, so kept and new candidates give the same sums.
-  /// With `may_search` false the call must not search (the caller searched with search_now()
-  /// and holds only the candidates' state): a search it would need (a node moved by more than
-  /// the skin since) is a NumericalError, since within one DEM step only a blown-up net moves so far.
+  /// With `may_search` false the call must not search (the caller brought the candidates up to
+  /// date with update_candidates() or search_now() and holds only the candidates' state): a search
+  /// it would need (the nodes' travel reaching the skin less the grains') is a NumericalError,
+  /// since within one DEM step only a blown-up net moves so far.
   GrainNodeTotals apply(const GrainView& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
                         double* fz, bool grains_moved = true, bool may_search = true);
   GrainNodeTotals apply(dem::Grains& g, const NodeView& nodes, double dt_s, double* fx, double* fy,
