@@ -3,6 +3,7 @@
 // state. Each field is allocated on first use; bricks keep the fast path with force and override
 // fields (only velocity targets send a brick to the general path, counted per brick).
 #include <algorithm>
+#include <cstdint>
 
 #include "lbm/lattice.hpp"
 
@@ -47,9 +48,17 @@ void Lattice<T>::clear_tau_overrides() {
 
 template <class T>
 int Lattice<T>::brick_of(std::int64_t c) const {
+  if (std::uint64_t(n_) <= std::uint64_t(UINT32_MAX)) {
+    // 32-bit divisions (coords() divides in 64 bits; the coupling asks this for every target
+    // cell each fluid step): the same i, j, k, since every cell id is below 2^32 here.
+    const std::uint32_t cu = std::uint32_t(c), sx = std::uint32_t(sx_), sy = std::uint32_t(sy_);
+    const std::uint32_t row = cu / sx;
+    const int i = int(cu - row * sx) - 1, j = int(row % sy) - 1, k = int(row / sy) - 1;
+    return brick_of(i, j, k);
+  }
   int i, j, k;
   coords(c, i, j, k);
-  return i / BX + nbx_ * (j / BY + nby_ * (k / BZ));
+  return brick_of(i, j, k);
 }
 
 template <class T>
@@ -62,8 +71,10 @@ void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double we
   const double w = std::clamp(weight, 0.0, 1.0);
   if (!(w > 0.0)) return;
   if (tgt_[4 * c + 3] == T(0)) {
+    const int b = brick_of(c);
     tgt_cells_.push_back(c);
-    ++brick_tgt_[brick_of(c)];
+    tgt_bricks_.push_back(b);
+    ++brick_tgt_[b];
   }
   tgt_[4 * c] = T(u.x());
   tgt_[4 * c + 1] = T(u.y());
@@ -73,11 +84,13 @@ void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double we
 
 template <class T>
 void Lattice<T>::clear_velocity_targets() {
-  for (auto c : tgt_cells_) {
+  for (std::size_t m = 0; m < tgt_cells_.size(); ++m) {
+    const std::int64_t c = tgt_cells_[m];
     for (int a = 0; a < 4; ++a) tgt_[4 * c + a] = T(0);
-    --brick_tgt_[brick_of(c)];
+    --brick_tgt_[tgt_bricks_[m]];
   }
   tgt_cells_.clear();
+  tgt_bricks_.clear();
 }
 
 template <class T>

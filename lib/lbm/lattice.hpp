@@ -210,6 +210,7 @@ class Lattice final : public LatticeBase {
   // per brick the number of targeted cells (such bricks leave the fast path).
   std::vector<T> tgt_, tgt_force_;
   std::vector<std::int64_t> tgt_cells_, tgt_applied_;
+  std::vector<int> tgt_bricks_;  // brick of each entry of tgt_cells_
   std::vector<int> brick_tgt_;
   int brick_of(std::int64_t c) const;
   std::vector<std::int64_t> ghost_dst_, ghost_src_;
