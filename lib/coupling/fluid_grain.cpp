@@ -14,7 +14,6 @@ FluidGrainCoupling::FluidGrainCoupling(lbm::Solver& fluid, FluidGrainParams p, c
   const auto& u = fluid_.units();
   const auto d = fluid_.dims();
   const auto n_ids = static_cast<size_t>(fluid_.cell(d[0] - 1, d[1] - 1, d[2] - 1)) + 1;  // ids up to the last cell
-  cell_load_.assign(n_ids, 0.0);
   slot_of_cell_.assign(n_ids, -1);
   // mu = rho c_s^2 (tau - 1/2) dx^2 / dt (paper Eq. 2.4 in SI), c_s^2 = 1/3.
   mu_in_ = p_.interior_viscosity_Pa_s > 0
@@ -204,13 +203,6 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     counts_.n_cells += ch.n_cells;
     counts_.n_resolved += ch.n_resolved;
   }
-  // Load of each drag-coupled cell: the fraction of the cell's own fluid velocity the drag on it
-  // removes per step, summed over its grains in grain order.
-  for (const auto& dg : drag_)
-    for (int q = 0; q < dg.n; ++q) {
-      if (cell_load_[dg.cell[q]] == 0) loaded_.push_back(dg.cell[q]);
-      cell_load_[dg.cell[q]] += dg.w[q] * dg.beta * u.dt_s() / (dg.rho[q] * V_cell);
-    }
   // Several grains may force one cell (small grains sharing a cell, touching grains): each cell
   // touched this call gets one slot (slot_of_cell_, -1 elsewhere), in which its contributions
   // are summed in list order, i.e. grain order.
@@ -222,6 +214,10 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     }
     return s;
   };
+  // Load of each drag-coupled cell: the fraction of the cell's own fluid velocity the drag on it
+  // removes per step, summed over its grains in grain order.
+  for (const auto& dg : drag_)
+    for (int q = 0; q < dg.n; ++q) slots_[slot(dg.cell[q])].load += dg.w[q] * dg.beta * u.dt_s() / (dg.rho[q] * V_cell);
   // Drag, second pass: the cells' own velocities must not overshoot either. A cell loaded by
   // several grains loses the fraction L = sum_g w_g beta_g dt / (rho V_cell) of its relative
   // velocity per step; where L > phi (the cell's fill level: 1 in the liquid) every grain acting
@@ -230,19 +226,17 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
   // momentum that would bring the fluid it holds, phi rho V_cell, to the grains' velocity.
   for (const auto& dg : drag_) {
     double Lmax = 1.0;
-    for (int q = 0; q < dg.n; ++q) Lmax = std::max(Lmax, cell_load_[dg.cell[q]] / dg.fill[q]);
+    for (int q = 0; q < dg.n; ++q) Lmax = std::max(Lmax, slots_[slot_of_cell_[dg.cell[q]]].load / dg.fill[q]);
     if (dg.capped || Lmax > 1.0) ++counts_.n_drag_capped;
     const Vec3 Fd = (dg.beta / Lmax) * dg.u_rel;
     F_fixed_[dg.grain] += Fd;
     for (int q = 0; q < dg.n; ++q) {
-      CellSlot& cs = slots_[slot(dg.cell[q])];
+      CellSlot& cs = slots_[slot_of_cell_[dg.cell[q]]];
       cs.f += -dg.w[q] * Fd / V_cell;
       cs.drag = true;
     }
     counts_.force_on_fluid_N -= Fd;
   }
-  for (auto c : loaded_) cell_load_[c] = 0.0;
-  loaded_.clear();
   drag_.clear();
   // A cell inside several grains gets the weighted mean of their velocities, the weights summed
   // in grain order (at most 1); each grain takes the share w_i / sum w of the cell's reaction.

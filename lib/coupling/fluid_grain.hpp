@@ -92,6 +92,7 @@ class FluidGrainCoupling {
   double mu_in_;
   struct CellSlot {  // a cell touched by this call's exchange, its contributions summed
     std::int64_t cell;
+    double load = 0;         // drag load: fraction of the cell's velocity its grains' drag removes per step
     Vec3 f = Vec3::Zero();   // drag force density (N/m^3)
     Vec3 uw = Vec3::Zero();  // sum of target weight x target velocity (m/s)
     double W = 0;            // sum of target weights
@@ -117,8 +118,6 @@ class FluidGrainCoupling {
     Vec3 u_rel;      // fluid minus grain velocity (m/s)
   };
   std::vector<DragGrain> drag_;
-  std::vector<double> cell_load_;      // per lattice cell: summed drag load of this call (0 elsewhere)
-  std::vector<std::int64_t> loaded_;   // cells with a non-zero cell_load_
   std::vector<std::int64_t> forced_;   // cells given a force density
   std::vector<int> slot_of_cell_;      // per lattice cell: its index in slots_, -1 elsewhere
   std::vector<CellSlot> slots_;        // cells touched by this call, in order of first touch

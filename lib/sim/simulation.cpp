@@ -93,18 +93,7 @@ void load_barrier(Model& m, State& s, int per) {
 }
 
 // The external forces of a DEM step start from the fluid's (held over the fluid step), or from
-// zero.
-void start_external_forces(Model& m, State& s, bool fluid_held) {
-  auto& G = m.grains->grains();
-  if (fluid_held) {
-    std::copy(s.Ff.begin(), s.Ff.end(), G.f_ext.begin());
-    std::copy(s.Tf.begin(), s.Tf.end(), G.t_ext.begin());
-  } else {
-    m.grains->clear_external();
-  }
-}
-
-// The same for grains [b, e) only.
+// zero: grains [b, e).
 void start_external_forces(Model& m, State& s, bool fluid_held, std::size_t b, std::size_t e) {
   auto& G = m.grains->grains();
   for (std::size_t i = b; i < e; ++i) {
@@ -118,8 +107,8 @@ void start_external_forces(Model& m, State& s, bool fluid_held, std::size_t b, s
 // within the DEM step (grains held at the state `g` shows), each evaluation adding its forces
 // into g's f_ext / t_ext (contact_mean() then makes that the mean). Reads no grain array other
 // than through `g`. The node normals (`nodes`) are refreshed by the caller. `searched`: the caller
-// has searched the candidates for this DEM step (GrainNodeContact::search_now) and `g` holds only
-// theirs. Returns true when any grain touched the barrier.
+// has brought the candidates up to date for this DEM step (GrainNodeContact::update_candidates)
+// and `g` holds only theirs. Returns true when any grain touched the barrier.
 bool barrier_contacts(Model& m, State& s, const coupling::NodeView& nodes, const coupling::GrainView& g,
                       int shell_steps, bool searched = false) {
   ScopedTimer tm("coupling.grain_barrier");
@@ -170,13 +159,15 @@ void contact_mean(Model& m, State& s, int shell_steps, bool fluid_held, std::siz
 //
 // With s.concurrent the barrier's sub-cycle and the DEM's own forces run at the same time, one
 // thread each, and every number is the one of the sequential order with a one-thread DEM:
-// - the DEM's thread starts the external forces, brings the grain-node candidates up to date for
-//   this step (searched again when grains and nodes have travelled half the contact skin) and copies x, v and w of the grains that hold them (an index range: the grains are in
+// - the DEM's thread brings the grain-node candidates up to date for this step (searched again
+//   when grains and nodes have travelled half the contact skin), starts the external forces of
+//   the grains that hold them and copies their x, v and w (an index range: the grains are in
 //   spatial order) into held arrays, which the sub-cycle reads while the predictor overwrites
 //   the live ones;
 // - then the sub-cycle adds its contact forces into f_ext / t_ext of those grains, while the
 //   DEM's begin_step() predicts and evaluates the grain-grain and grain-wall forces (it reads no
-//   f_ext / t_ext) and finishes every grain outside the range;
+//   f_ext / t_ext), then starts the external forces of every grain outside the range and
+//   finishes them;
 // - then the DEM's thread finishes the grains in the range.
 // The grain arrays stay with the DEM's thread and only the lines of the grains at the net cross
 // between the cores: with the copies and the whole finish on the barrier's thread they cost about
@@ -187,7 +178,7 @@ bool grains_substep(Model& m, State& s, coupling::NodeView& nodes, int shell_ste
   const bool fluid_held = s.Ff.size() == G.size();
   bool touched = false;
   if (!(s.concurrent && m.grain_node && shell_steps > 0)) {
-    start_external_forces(m, s, fluid_held);
+    start_external_forces(m, s, fluid_held, 0, G.size());
     if (m.grain_node) {
       if (shell_steps > 0) nodes = barrier_nodes(m, s);  // normals of the moving net
       touched = barrier_contacts(m, s, nodes, coupling::GrainView::of(G), shell_steps);
