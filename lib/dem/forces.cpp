@@ -34,6 +34,7 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
   const int* __restrict row = nl_.row.data();
   const int* __restrict col = nl_.col.data();
   Vec3* __restrict spring = nl_.spring.data();
+  const double* __restrict rm = pair_rm_.data();
   const int nw = static_cast<int>(walls_.size());
 
   // thread 0 accumulates straight into g.f / g.t (smaller working set), the others into their
@@ -52,7 +53,7 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
     const int k0 = row[i], k1 = row[i + 1];
     if (k0 == k1) continue;
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = r[i], mi = m[i];
+    const double ri = r[i];
     const PairParams* prow = &pairs_[mat[i] * nm];
     Vec3 Fi = Vec3::Zero(), Ti = Vec3::Zero();
     for (int k = k0; k < k1; ++k) {
@@ -68,7 +69,7 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
       const Vec3 nrm = d * (1.0 / dist);
       const double delta = rs - dist;
       const PairParams& p = prow[mat[j]];
-      const double R_star = ri * rj / rs;
+      const double R_star = rm[2 * k];
       const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
       const Vec3 vrel = vi - v[j] + (ai * wi + aj * w[j]).cross(nrm);
       const double vn = vrel.dot(nrm);
@@ -77,7 +78,7 @@ void System::force_region(double dt, int tid, int nthr, Finish fin) {
       double Fn = (4.0 / 3.0) * p.E_star_Pa * sRd * (delta + p.A_s * vn);
       Fn = Fn > 0.0 ? Fn : 0.0;
       const Vec3 vt = vrel - vn * nrm;
-      const double m_star = mi * m[j] / (mi + m[j]);
+      const double m_star = rm[2 * k + 1];
       const double kt = 8.0 * p.G_star_Pa * sRd;
       const double gam = tangential_gamma(p, m_star, kt);
       Vec3 Ft;
@@ -247,7 +248,7 @@ bool System::rebuild_in_region(int nthr) {
   if (rb) {
     nl_.build_in_region(g_.x, g_.r, g_.active, skin_m_, omp_get_thread_num(), nthr);
 #pragma omp single
-    compute_splits();
+    list_changed();
   }
   return true;
 }
@@ -301,7 +302,7 @@ void System::compute_forces(double dt_s) {
   }
   if (force_rebuild_) {
     nl_.build(g_.x, g_.r, g_.active, skin_m_);
-    compute_splits();
+    list_changed();
     force_rebuild_ = false;
   }
 #pragma omp parallel num_threads(nthr)

@@ -68,7 +68,7 @@ const std::vector<int>& System::sort_grains() {
   }
   nl_.permute(new_of_old_);
   for (int k = 0; k < n; ++k) index_of_id_[id_[k]] = k;
-  if (nl_.built()) compute_splits();
+  if (nl_.built()) list_changed();
   ++n_sorts_;
   return new_of_old_;
 }

@@ -164,8 +164,24 @@ void System::initialise() {
   initialised_ = true;
   apply_outflows();
   nl_.build(g_.x, g_.r, g_.active, skin_m_);
-  compute_splits();
+  list_changed();
   force_rebuild_ = false;
+}
+
+void System::list_changed() {
+  compute_splits();
+  const int n = static_cast<int>(g_.size());
+  const int* row = nl_.row.data();
+  const int* col = nl_.col.data();
+  const double* r = g_.r.data();
+  const double* m = g_.m.data();
+  pair_rm_.resize(2 * std::size_t(nl_.row[n]));
+  for (int i = 0; i < n; ++i)
+    for (int k = row[i]; k < row[i + 1]; ++k) {
+      const int j = col[k];
+      pair_rm_[2 * std::size_t(k)] = r[i] * r[j] / (r[i] + r[j]);
+      pair_rm_[2 * std::size_t(k) + 1] = m[i] * m[j] / (m[i] + m[j]);
+    }
 }
 
 void System::compute_splits() {

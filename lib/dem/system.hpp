@@ -166,6 +166,9 @@ class System {
   /// needed, the threads rebuild the list together. Returns false when a position is not finite.
   bool rebuild_in_region(int nthr);
   void compute_splits();
+  /// After the pair list changed (built, or permuted by a sort): the splits and the constants of
+  /// each listed pair.
+  void list_changed();
   /// Inside a parallel region (all threads): contact forces, reduction, `fin` per grain.
   template <TangentialKind TK>
   void force_region(double dt, int tid, int nthr, Finish fin);
@@ -197,6 +200,10 @@ class System {
   std::vector<int> acc_end_;       // per thread: 1 + the largest grain index its accumulator holds
                                    // ([split_[t], acc_end_[t]): own rows and their partners j > i)
   std::vector<double> row_work_;   // prefix sums of the estimated pair work per row (compute_splits)
+  // Per listed pair k (list order): reduced radius R* = r_i r_j / (r_i + r_j) and reduced mass
+  // m* = m_i m_j / (m_i + m_j), the same expressions the contact law used per contact (so the
+  // same bits), computed when the list changes instead of twice per contact and step.
+  std::vector<double> pair_rm_;    // [2k] R*, [2k + 1] m*
   // 1/m and 1/I per Cartesian component (3n, flat), 0 for removed grains: the Gear corrector
   // runs as one flat simd loop and leaves removed grains (zero derivatives) in place.
   std::vector<double> inv_m3_, inv_I3_;
