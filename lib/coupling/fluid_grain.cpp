@@ -246,23 +246,37 @@ void FluidGrainCoupling::prepare(const dem::Grains& g) {
     cs.W += t.w;
     cs.uw += t.w * t.u;
   }
-  for (auto c : forced_) fluid_.set_force_density(c, Vec3::Zero());
+  // The fields go to the fluid as lists in slot order (one cell per slot, so each list's cells
+  // are distinct), written by the threads: the writes scatter over lattice-sized fields.
+  fluid_.clear_force_densities(forced_);
   forced_.clear();
   fluid_.clear_viscosity_overrides();
   fluid_.clear_velocity_targets();
+  set_f_.clear(), set_oc_.clear(), set_tc_.clear(), set_u_.clear(), set_w_.clear();
   for (const CellSlot& cs : slots_) {
     if (cs.drag) {
-      fluid_.set_force_density(cs.cell, cs.f);
       forced_.push_back(cs.cell);
+      set_f_.push_back(cs.f);
     }
-    if (cs.interior) fluid_.set_viscosity_override(cs.cell, mu_in_);
-    if (cs.W > 0) fluid_.set_velocity_target(cs.cell, cs.uw / cs.W, std::min(1.0, cs.W));
+    if (cs.interior) set_oc_.push_back(cs.cell);
+    if (cs.W > 0) {
+      set_tc_.push_back(cs.cell);
+      set_u_.push_back(cs.uw / cs.W);
+      set_w_.push_back(std::min(1.0, cs.W));
+    }
   }
-  for (auto& t : targets_) {
-    const double W = slots_[slot_of_cell_[t.cell]].W;
-    if (W > 0) t.share = t.w / W;
+  fluid_.set_exchange_fields(forced_, set_f_, set_oc_, mu_in_, set_tc_, set_u_, set_w_);
+  const long nt = static_cast<long>(targets_.size()), ns = static_cast<long>(slots_.size());
+  Target* tg = targets_.data();
+  const CellSlot* sl = slots_.data();
+  int* sc = slot_of_cell_.data();
+#pragma omp parallel for schedule(static) if (nt >= 2048)
+  for (long k = 0; k < nt; ++k) {
+    const double W = sl[sc[tg[k].cell]].W;
+    if (W > 0) tg[k].share = tg[k].w / W;
   }
-  for (const CellSlot& cs : slots_) slot_of_cell_[cs.cell] = -1;
+#pragma omp parallel for schedule(static) if (ns >= 2048)
+  for (long k = 0; k < ns; ++k) sc[sl[k].cell] = -1;
   slots_.clear();
 }
 

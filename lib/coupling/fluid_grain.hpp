@@ -119,6 +119,11 @@ class FluidGrainCoupling {
   };
   std::vector<DragGrain> drag_;
   std::vector<std::int64_t> forced_;   // cells given a force density
+  // Scratch of prepare(): the force densities of forced_, the override cells, the target cells
+  // with their velocities and weights (slot order).
+  std::vector<Vec3> set_f_, set_u_;
+  std::vector<std::int64_t> set_oc_, set_tc_;
+  std::vector<double> set_w_;
   std::vector<int> slot_of_cell_;      // per lattice cell: its index in slots_, -1 elsewhere
   std::vector<CellSlot> slots_;        // cells touched by this call, in order of first touch
   std::vector<Target> targets_;        // this call's velocity targets, in grain order

@@ -5,11 +5,17 @@
 #include <algorithm>
 #include <cstdint>
 
+#include <omp.h>
+
 #include "lbm/lattice.hpp"
 
 namespace bd::lbm {
 
 using namespace d3q19;
+
+namespace {
+constexpr long kBulkThreads = 2048;  // fewer cells: one thread (a region costs a few us)
+}  // namespace
 
 template <class T>
 void Lattice<T>::enable_external_force() {
@@ -41,9 +47,46 @@ void Lattice<T>::set_tau_override(std::int64_t c, double tau) {
 template <class T>
 void Lattice<T>::clear_tau_overrides() {
   // Only the cells set since the last clear (the coupling sets a few thousand of a lattice of
-  // millions every fluid step).
-  for (auto c : tau_cells_) tau_ovr_[c] = T(0);
+  // millions every fluid step); threaded, as the coupling's bulk calls below.
+  const long n = long(tau_cells_.size());
+  const std::int64_t* cells = tau_cells_.data();
+#pragma omp parallel for schedule(static) if (n >= kBulkThreads)
+  for (long m = 0; m < n; ++m) tau_ovr_[cells[m]] = T(0);
   tau_cells_.clear();
+}
+
+// The bulk field calls of the coupling (thousands of cells scattered over a lattice-sized field
+// every fluid step: the time goes in cache misses, which two threads overlap). The cells of one
+// call are distinct, so the threads write distinct entries; the lists are appended in input
+// order and the brick counts kept serially, so everything equals the per-cell calls.
+template <class T>
+void Lattice<T>::set_forces_lu(const std::int64_t* c, const Vec3* F, std::size_t n) {
+  if (n == 0) return;
+  if (force_.empty()) enable_external_force();
+  T* f = force_.data();
+#pragma omp parallel for schedule(static) if (n >= std::size_t(kBulkThreads))
+  for (long m = 0; m < long(n); ++m) {
+    f[3 * c[m]] = T(F[m].x());
+    f[3 * c[m] + 1] = T(F[m].y());
+    f[3 * c[m] + 2] = T(F[m].z());
+  }
+}
+template <class T>
+void Lattice<T>::clear_forces_at(const std::int64_t* c, std::size_t n) {
+  if (n == 0 || force_.empty()) return;
+  T* f = force_.data();
+#pragma omp parallel for schedule(static) if (n >= std::size_t(kBulkThreads))
+  for (long m = 0; m < long(n); ++m) f[3 * c[m]] = f[3 * c[m] + 1] = f[3 * c[m] + 2] = T(0);
+}
+template <class T>
+void Lattice<T>::set_tau_overrides(const std::int64_t* c, std::size_t n, double tau) {
+  if (n == 0) return;
+  if (tau_ovr_.empty()) enable_tau_override();
+  tau_cells_.insert(tau_cells_.end(), c, c + n);  // none of them held an override
+  const T t = T(tau);
+  T* o = tau_ovr_.data();
+#pragma omp parallel for schedule(static) if (n >= std::size_t(kBulkThreads))
+  for (long m = 0; m < long(n); ++m) o[c[m]] = t;
 }
 
 template <class T>
@@ -83,12 +126,48 @@ void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double we
 }
 
 template <class T>
-void Lattice<T>::clear_velocity_targets() {
-  for (std::size_t m = 0; m < tgt_cells_.size(); ++m) {
-    const std::int64_t c = tgt_cells_[m];
-    for (int a = 0; a < 4; ++a) tgt_[4 * c + a] = T(0);
-    --brick_tgt_[tgt_bricks_[m]];
+void Lattice<T>::set_velocity_targets_lu(const std::int64_t* c, const Vec3* u, const double* w, std::size_t n) {
+  if (n == 0) return;
+  if (tgt_.empty()) {
+    tgt_.assign(4 * std::size_t(n_), T(0));
+    tgt_force_.assign(3 * std::size_t(n_), T(0));
+    brick_tgt_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
   }
+  // The entries with a weight (weight <= 0 sets nothing), listed in input order; none of the
+  // cells holds a target since the last clear.
+  tgt_sel_.clear();
+  for (std::size_t m = 0; m < n; ++m)
+    if (std::clamp(w[m], 0.0, 1.0) > 0.0) tgt_sel_.push_back(m);
+  const std::size_t m0 = tgt_cells_.size(), ns = tgt_sel_.size();
+  tgt_cells_.resize(m0 + ns);
+  tgt_bricks_.resize(m0 + ns);
+  std::int64_t* cells = tgt_cells_.data() + m0;
+  int* bricks = tgt_bricks_.data() + m0;
+  const std::size_t* sel = tgt_sel_.data();
+  T* g = tgt_.data();
+#pragma omp parallel for schedule(static) if (ns >= std::size_t(kBulkThreads))
+  for (long k = 0; k < long(ns); ++k) {
+    const std::size_t m = sel[k];
+    const std::int64_t cc = c[m];
+    cells[k] = cc;
+    bricks[k] = brick_of(cc);
+    g[4 * cc] = T(u[m].x());
+    g[4 * cc + 1] = T(u[m].y());
+    g[4 * cc + 2] = T(u[m].z());
+    g[4 * cc + 3] = T(std::clamp(w[m], 0.0, 1.0));
+  }
+  for (std::size_t k = 0; k < ns; ++k) ++brick_tgt_[bricks[k]];
+}
+
+template <class T>
+void Lattice<T>::clear_velocity_targets() {
+  const long n = long(tgt_cells_.size());
+  const std::int64_t* cells = tgt_cells_.data();
+  T* g = tgt_.data();
+#pragma omp parallel for schedule(static) if (n >= kBulkThreads)
+  for (long m = 0; m < n; ++m)
+    for (int a = 0; a < 4; ++a) g[4 * cells[m] + a] = T(0);
+  for (long m = 0; m < n; ++m) --brick_tgt_[tgt_bricks_[m]];
   tgt_cells_.clear();
   tgt_bricks_.clear();
 }
@@ -116,6 +195,10 @@ void Lattice<T>::set_equilibrium_lu(std::int64_t c, double rho, const Vec3& u) {
   template int Lattice<T>::brick_of(std::int64_t) const;                        \
   template void Lattice<T>::set_velocity_target_lu(std::int64_t, const Vec3&, double); \
   template void Lattice<T>::clear_velocity_targets();                           \
+  template void Lattice<T>::set_forces_lu(const std::int64_t*, const Vec3*, std::size_t); \
+  template void Lattice<T>::clear_forces_at(const std::int64_t*, std::size_t);  \
+  template void Lattice<T>::set_tau_overrides(const std::int64_t*, std::size_t, double); \
+  template void Lattice<T>::set_velocity_targets_lu(const std::int64_t*, const Vec3*, const double*, std::size_t); \
   template Vec3 Lattice<T>::applied_target_force_lu(std::int64_t) const;        \
   template void Lattice<T>::set_equilibrium_lu(std::int64_t, double, const Vec3&);
 BD_LBM_FIELDS(float)

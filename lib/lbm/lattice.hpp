@@ -67,6 +67,13 @@ class LatticeBase {
   virtual void clear_tau_overrides() = 0;
   virtual void set_velocity_target_lu(std::int64_t c, const Vec3& u, double weight) = 0;
   virtual void clear_velocity_targets() = 0;
+  /// The same fields for a list of cells at once, threaded over the cells: the cells of a list
+  /// distinct and holding no such field since the last clear; the values and lists then equal
+  /// those of the per-cell calls in list order.
+  virtual void set_forces_lu(const std::int64_t* c, const Vec3* F, std::size_t n) = 0;
+  virtual void clear_forces_at(const std::int64_t* c, std::size_t n) = 0;
+  virtual void set_tau_overrides(const std::int64_t* c, std::size_t n, double tau) = 0;
+  virtual void set_velocity_targets_lu(const std::int64_t* c, const Vec3* u, const double* w, std::size_t n) = 0;
   /// Target force applied to cell c in the last collision (lattice units; 0 if not targeted).
   virtual Vec3 applied_target_force_lu(std::int64_t c) const = 0;
   /// Momentum the populations hold after the last step (sum over fluid cells, lattice units).
@@ -112,6 +119,10 @@ class Lattice final : public LatticeBase {
   void clear_tau_overrides() override;
   void set_velocity_target_lu(std::int64_t c, const Vec3& u, double weight) override;
   void clear_velocity_targets() override;
+  void set_forces_lu(const std::int64_t* c, const Vec3* F, std::size_t n) override;
+  void clear_forces_at(const std::int64_t* c, std::size_t n) override;
+  void set_tau_overrides(const std::int64_t* c, std::size_t n, double tau) override;
+  void set_velocity_targets_lu(const std::int64_t* c, const Vec3* u, const double* w, std::size_t n) override;
   Vec3 applied_target_force_lu(std::int64_t c) const override;
   Vec3 momentum_lu() const override;
   void check_finite(double t_s) const override;
@@ -211,6 +222,7 @@ class Lattice final : public LatticeBase {
   std::vector<T> tgt_, tgt_force_;
   std::vector<std::int64_t> tgt_cells_, tgt_applied_;
   std::vector<int> tgt_bricks_;  // brick of each entry of tgt_cells_
+  std::vector<std::size_t> tgt_sel_;  // scratch of set_velocity_targets_lu: the entries set
   std::vector<int> brick_tgt_;
   int brick_of(std::int64_t c) const;
   std::vector<std::int64_t> ghost_dst_, ghost_src_;

@@ -1,6 +1,7 @@
 #include "lbm/solver.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "lbm/lattice.hpp"
@@ -86,6 +87,24 @@ void Solver::set_velocity_target(std::int64_t c, const Vec3& u, double weight) {
   lat_->set_velocity_target_lu(c, conv_.velocity_to_lu(u), weight);
 }
 void Solver::clear_velocity_targets() { lat_->clear_velocity_targets(); }
+void Solver::set_exchange_fields(const std::vector<std::int64_t>& fc, const std::vector<Vec3>& f,
+                                 const std::vector<std::int64_t>& oc, double mu_Pa_s,
+                                 const std::vector<std::int64_t>& tc, const std::vector<Vec3>& u,
+                                 const std::vector<double>& w) {
+  if (fc.size() != f.size() || tc.size() != u.size() || tc.size() != w.size())
+    throw std::logic_error("lbm: set_exchange_fields with lists of different lengths");
+  lu_f_.resize(f.size());
+  for (std::size_t m = 0; m < f.size(); ++m) lu_f_[m] = conv_.force_density_to_lu(f[m]);
+  lat_->set_forces_lu(fc.data(), lu_f_.data(), fc.size());
+  if (!oc.empty()) {
+    if (!(mu_Pa_s > 0)) throw InputError("lbm: viscosity override must be > 0 Pa s");
+    lat_->set_tau_overrides(oc.data(), oc.size(), conv_.tau_for_viscosity(mu_Pa_s));
+  }
+  lu_u_.resize(u.size());
+  for (std::size_t m = 0; m < u.size(); ++m) lu_u_[m] = conv_.velocity_to_lu(u[m]);
+  lat_->set_velocity_targets_lu(tc.data(), lu_u_.data(), w.data(), tc.size());
+}
+void Solver::clear_force_densities(const std::vector<std::int64_t>& fc) { lat_->clear_forces_at(fc.data(), fc.size()); }
 Vec3 Solver::applied_target_force_N(std::int64_t c) const {
   // Lattice force per cell -> force density (N/m^3) -> force on the cell volume (N).
   const double V = conv_.dx_m() * conv_.dx_m() * conv_.dx_m();

@@ -92,6 +92,17 @@ class Solver {
   void set_velocity_target(std::int64_t c, const Vec3& u_target_m_s, double weight);
   /// Removes all targets (only the cells set are touched).
   void clear_velocity_targets();
+  /// One exchange's fields at once, threaded over the cells (the coupling sets thousands every
+  /// fluid step): force densities f (N/m^3) at cells fc, the viscosity override mu_Pa_s at cells
+  /// oc, velocity targets (u m/s, weight w) at cells tc. The cells of each list must be distinct
+  /// and hold no such field (cleared since they were last set); the result is that of the
+  /// per-cell calls above in list order.
+  void set_exchange_fields(const std::vector<std::int64_t>& fc, const std::vector<Vec3>& f,
+                           const std::vector<std::int64_t>& oc, double mu_Pa_s,
+                           const std::vector<std::int64_t>& tc, const std::vector<Vec3>& u,
+                           const std::vector<double>& w);
+  /// Sets the force density of cells fc (distinct) back to zero, threaded.
+  void clear_force_densities(const std::vector<std::int64_t>& fc);
   /// Target force (N, per cell) that the last step applied to the fluid in cell c; 0 for cells
   /// without a target in that step. The reaction on a body is minus this.
   Vec3 applied_target_force_N(std::int64_t c) const;
@@ -124,6 +135,7 @@ class Solver {
   FluidConfig cfg_;
   Converter conv_;
   std::unique_ptr<LatticeBase> lat_;
+  std::vector<Vec3> lu_f_, lu_u_;  // scratch of set_exchange_fields: the values in lattice units
   std::int64_t steps_ = 0;
 };
 

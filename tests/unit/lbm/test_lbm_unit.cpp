@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "../../verification/lbm/cases.hpp"
 #include "core/error.hpp"
@@ -257,6 +258,86 @@ TEST(Api, VelocityTargetForceIsAppliedAndRecorded) {
   EXPECT_EQ(s.applied_target_force_N(tc).norm(), 0.0);
   EXPECT_NEAR((s.momentum_kg_m_s() - P1).norm(), 0.0, 1e-15);  // no force: momentum kept
   EXPECT_NEAR(s.fluid_mass_kg(), 32.0 * 16.0, 1e-11);          // mass kept (round-off)
+}
+
+// The coupling's bulk call (Solver::set_exchange_fields, threaded over the cells) against the
+// per-cell calls in the same list order: every cell's density, velocity and applied target force
+// must be the same bits after a few steps, also after the fields were cleared and another set of
+// cells was given fields (the bulk clears). Lists of more than 2048 cells take the threaded
+// path; weights <= 0 set nothing, weights > 1 are clamped, in both. Reference: bit equality.
+TEST(Api, ExchangeFieldsInBulkEqualThePerCellCalls) {
+  FluidConfig c;
+  c.dx_m = 1;
+  c.dt_s = 1;
+  c.rho_kg_m3 = 1;
+  c.rheology.name = "newtonian";
+  c.rheology.mu_Pa_s = 0.1;
+  c.u_max_expected_m_s = 0.1;
+  c.gravity_m_s2 = Vec3(1e-5, 0, -2e-5);
+  c.geometry.hi_m = Vec3(64, 32, 16);
+  c.geometry.faces.fill(Face::periodic);
+  Solver a(c), b(c);
+  std::vector<std::int64_t> fc, oc, tc, fc_prev;
+  std::vector<Vec3> f, u;
+  std::vector<double> w;
+  auto fill_lists = [&](int shift) {
+    fc.clear(), oc.clear(), tc.clear(), f.clear(), u.clear(), w.clear();
+    for (int k = 0; k < 16; ++k)
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 64; ++i) {
+          const int h = (i * 7 + j * 13 + k * 29 + shift) % 16;  // distinct cells per list
+          const std::int64_t cell = a.cell(i, j, k);
+          if (h < 3) fc.push_back(cell), f.emplace_back(1e-4 * (h + 1), -2e-4 * j / 32.0, 3e-5 * k);
+          if (h >= 2 && h < 7) oc.push_back(cell);
+          if (h >= 6 && h < 11) {
+            tc.push_back(cell);
+            u.emplace_back(0.01 * (i % 5) / 5.0, -0.004, 0.002 * (h - 6));
+            w.push_back(h == 6 ? 0.0 : h == 10 ? 1.5 : 0.2 * (h - 6));
+          }
+        }
+  };
+  auto per_cell = [&](double mu) {
+    for (auto cell : fc_prev) a.set_force_density(cell, Vec3::Zero());
+    a.clear_viscosity_overrides();
+    a.clear_velocity_targets();
+    for (std::size_t m = 0; m < fc.size(); ++m) a.set_force_density(fc[m], f[m]);
+    for (auto cell : oc) a.set_viscosity_override(cell, mu);
+    for (std::size_t m = 0; m < tc.size(); ++m) a.set_velocity_target(tc[m], u[m], w[m]);
+  };
+  auto bulk = [&](double mu) {
+    b.clear_force_densities(fc_prev);
+    b.clear_viscosity_overrides();
+    b.clear_velocity_targets();
+    b.set_exchange_fields(fc, f, oc, mu, tc, u, w);
+  };
+  auto same = [&](const char* when) {
+    long diff = 0;
+    for (int k = 0; k < 16; ++k)
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 64; ++i) {
+          const std::int64_t cell = a.cell(i, j, k);
+          diff += a.density_kg_m3(cell) != b.density_kg_m3(cell);
+          diff += a.velocity_m_s(cell) != b.velocity_m_s(cell);
+          diff += a.applied_target_force_N(cell) != b.applied_target_force_N(cell);
+        }
+    EXPECT_EQ(diff, 0) << when;
+  };
+  fill_lists(0);
+  ASSERT_GT(fc.size(), 2048u);
+  ASSERT_GT(oc.size(), 2048u);
+  ASSERT_GT(tc.size(), 2048u);
+  per_cell(0.3), bulk(0.3);
+  for (int n = 0; n < 3; ++n) a.step(), b.step();
+  same("first set of fields");
+  fc_prev = fc;
+  fill_lists(5);  // other cells: the last call's fields are cleared first
+  per_cell(0.2), bulk(0.2);
+  for (int n = 0; n < 3; ++n) a.step(), b.step();
+  same("after clearing and a second set");
+  std::size_t m = 0;
+  while (m < w.size() && !(w[m] > 0)) ++m;
+  ASSERT_LT(m, w.size());
+  EXPECT_GT(b.applied_target_force_N(tc[m]).norm(), 0.0);  // the targets acted
 }
 
 // Periodic ghosts carry only the directions a step reads (docs/lbm.md, "Brick-row units and
