@@ -200,7 +200,10 @@ TEST(Watch, LatticeSpeedAboveTheLimitStopsTheRun) {
   }
 }
 
-TEST(Api, ForceAndViscosityOverrideAreApplied) {
+namespace {
+// A periodic box in lattice units (dx = dt = 1 m or s, rho = 1), Newtonian mu = 0.1, no gravity,
+// in the given precision.
+FluidConfig periodic_unit_box(const Vec3& hi, const char* precision) {
   FluidConfig c;
   c.dx_m = 1;
   c.dt_s = 1;
@@ -209,9 +212,15 @@ TEST(Api, ForceAndViscosityOverrideAreApplied) {
   c.rheology.mu_Pa_s = 0.1;
   c.u_max_expected_m_s = 0.1;
   c.gravity_m_s2 = Vec3::Zero();
-  c.precision = "double";
-  c.geometry.hi_m = Vec3(4, 4, 4);
+  c.precision = precision;
+  c.geometry.hi_m = hi;
   c.geometry.faces.fill(Face::periodic);
+  return c;
+}
+}  // namespace
+
+TEST(Api, ForceAndViscosityOverrideAreApplied) {
+  const FluidConfig c = periodic_unit_box(Vec3(4, 4, 4), "double");
   Solver s(c);
   // A uniform force density f on a periodic box accelerates it by f/rho per unit time.
   for (int k = 0; k < 4; ++k)
@@ -230,17 +239,7 @@ TEST(Api, ForceAndViscosityOverrideAreApplied) {
 // pre-collision state of the same collision, recorded and read back; the populations' momentum
 // changes by exactly the applied force; clearing removes the target from the next step on.
 TEST(Api, VelocityTargetForceIsAppliedAndRecorded) {
-  FluidConfig c;
-  c.dx_m = 1;
-  c.dt_s = 1;
-  c.rho_kg_m3 = 1;
-  c.rheology.name = "newtonian";
-  c.rheology.mu_Pa_s = 0.1;
-  c.u_max_expected_m_s = 0.1;
-  c.gravity_m_s2 = Vec3::Zero();
-  c.precision = "double";
-  c.geometry.hi_m = Vec3(32, 4, 4);  // two bricks of 16 x 4 x 4
-  c.geometry.faces.fill(Face::periodic);
+  const FluidConfig c = periodic_unit_box(Vec3(32, 4, 4), "double");  // two bricks of 16 x 4 x 4
   Solver s(c);
   const auto tc = s.cell(3, 1, 2);
   const Vec3 ut(0.01, -0.02, 0.005);
@@ -266,16 +265,8 @@ TEST(Api, VelocityTargetForceIsAppliedAndRecorded) {
 // cells was given fields (the bulk clears). Lists of more than 2048 cells take the threaded
 // path; weights <= 0 set nothing, weights > 1 are clamped, in both. Reference: bit equality.
 TEST(Api, ExchangeFieldsInBulkEqualThePerCellCalls) {
-  FluidConfig c;
-  c.dx_m = 1;
-  c.dt_s = 1;
-  c.rho_kg_m3 = 1;
-  c.rheology.name = "newtonian";
-  c.rheology.mu_Pa_s = 0.1;
-  c.u_max_expected_m_s = 0.1;
+  FluidConfig c = periodic_unit_box(Vec3(64, 32, 16), "float");  // the coupled cases' precision
   c.gravity_m_s2 = Vec3(1e-5, 0, -2e-5);
-  c.geometry.hi_m = Vec3(64, 32, 16);
-  c.geometry.faces.fill(Face::periodic);
   Solver a(c), b(c);
   std::vector<std::int64_t> fc, oc, tc, fc_prev;
   std::vector<Vec3> f, u;
