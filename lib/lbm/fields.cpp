@@ -105,12 +105,16 @@ int Lattice<T>::brick_of(std::int64_t c) const {
 }
 
 template <class T>
+void Lattice<T>::enable_velocity_targets() {
+  if (!tgt_.empty()) return;
+  tgt_.assign(4 * std::size_t(n_), T(0));
+  tgt_force_.assign(3 * std::size_t(n_), T(0));
+  brick_tgt_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
+}
+
+template <class T>
 void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double weight) {
-  if (tgt_.empty()) {
-    tgt_.assign(4 * std::size_t(n_), T(0));
-    tgt_force_.assign(3 * std::size_t(n_), T(0));
-    brick_tgt_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
-  }
+  enable_velocity_targets();
   const double w = std::clamp(weight, 0.0, 1.0);
   if (!(w > 0.0)) return;
   if (tgt_[4 * c + 3] == T(0)) {
@@ -128,11 +132,7 @@ void Lattice<T>::set_velocity_target_lu(std::int64_t c, const Vec3& u, double we
 template <class T>
 void Lattice<T>::set_velocity_targets_lu(const std::int64_t* c, const Vec3* u, const double* w, std::size_t n) {
   if (n == 0) return;
-  if (tgt_.empty()) {
-    tgt_.assign(4 * std::size_t(n_), T(0));
-    tgt_force_.assign(3 * std::size_t(n_), T(0));
-    brick_tgt_.assign(std::size_t(nbx_) * nby_ * nbz_, 0);
-  }
+  enable_velocity_targets();
   // The entries with a weight (weight <= 0 sets nothing), listed in input order; none of the
   // cells holds a target since the last clear.
   tgt_sel_.clear();
@@ -193,6 +193,7 @@ void Lattice<T>::set_equilibrium_lu(std::int64_t c, double rho, const Vec3& u) {
   template void Lattice<T>::set_tau_override(std::int64_t, double);             \
   template void Lattice<T>::clear_tau_overrides();                              \
   template int Lattice<T>::brick_of(std::int64_t) const;                        \
+  template void Lattice<T>::enable_velocity_targets();                          \
   template void Lattice<T>::set_velocity_target_lu(std::int64_t, const Vec3&, double); \
   template void Lattice<T>::clear_velocity_targets();                           \
   template void Lattice<T>::set_forces_lu(const std::int64_t*, const Vec3*, std::size_t); \

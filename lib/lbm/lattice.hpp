@@ -225,6 +225,7 @@ class Lattice final : public LatticeBase {
   std::vector<std::size_t> tgt_sel_;  // scratch of set_velocity_targets_lu: the entries set
   std::vector<int> brick_tgt_;
   int brick_of(std::int64_t c) const;
+  void enable_velocity_targets();  // allocates the target fields and brick counts on first use
   std::vector<std::int64_t> ghost_dst_, ghost_src_;
   // Periodic ghost populations the step reads, as array offsets q n + cell (sorted by q): a
   // ghost g takes direction q only where g + e_q is a real cell (the pull) or a wall (the
